@@ -1,0 +1,55 @@
+# libtofu.so: one folder per layer, each using only those before it:
+# core -> mesh -> sim -> (device, io, render) -> scene.
+file(GLOB TOFU_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+file(GLOB TOFU_MESH_SOURCES CONFIGURE_DEPENDS src/mesh/*.cpp)
+file(GLOB TOFU_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
+file(GLOB TOFU_DEVICE_SOURCES CONFIGURE_DEPENDS src/device/*.cpp)
+
+add_library(tofu SHARED ${TOFU_CORE_SOURCES} ${TOFU_MESH_SOURCES} ${TOFU_SIM_SOURCES}
+                        ${TOFU_DEVICE_SOURCES})
+add_library(tofu::tofu ALIAS tofu)
+set_target_properties(tofu PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  C_VISIBILITY_PRESET hidden
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(tofu PRIVATE TOFU_BUILDING_LIBRARY)
+target_include_directories(tofu
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tofu PRIVATE Eigen3::Eigen Threads::Threads tofu_warnings ${CMAKE_DL_LIBS})
+# Keep the C++ runtime's and Eigen's symbols out of the ABI.
+target_link_options(tofu PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined"
+                    "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/tofu.map")
+set_property(TARGET tofu APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tofu.map)
+if(nlohmann_json_FOUND)
+  target_link_libraries(tofu PRIVATE nlohmann_json::nlohmann_json)
+endif()
+target_compile_definitions(tofu PRIVATE
+  TOFU_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/tofu/plugins")
+if(TOFU_HAVE_CCD)
+  target_link_libraries(tofu PRIVATE PkgConfig::CCD)
+  target_compile_definitions(tofu PRIVATE TOFU_HAVE_CCD=1)
+endif()
+
+# --- install: headers, library, CMake package, pkg-config --------------------
+install(TARGETS tofu EXPORT tofuTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/tofu DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT tofuTargets NAMESPACE tofu:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tofu)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/tofuConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/tofuConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tofu)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tofuConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tofuConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/tofuConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tofu)
+# A relocatable .pc: the prefix is found from where the file sits.
+file(RELATIVE_PATH TOFU_PC_PREFIX_FROM_PCDIR /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/tofu.pc.in ${CMAKE_CURRENT_BINARY_DIR}/tofu.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tofu.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,251 @@
+/*
+ * libtofu: real-time destruction of a soft, brittle object by a rigid stick.
+ *
+ * The core C ABI: status codes, the immutable mesh (shape -> tetrahedral
+ * spring network), the mutable world (fixed-step tick, cutting, reaction
+ * force) and the tool. Units are SI, +Y is up, orientations are unit
+ * quaternions (w, x, y, z). Arrays are contiguous doubles x0,y0,z0,x1,...
+ *
+ * Conventions (see docs/architecture.md):
+ *  - every fallible call returns a tofu_status; on failure tofu_last_error()
+ *    holds a sentence about it and no object has changed;
+ *  - definition structs are made by their _default() function, then edited;
+ *    each starts with struct_size so the ABI can grow;
+ *  - destroy functions accept NULL.
+ */
+#ifndef TOFU_TOFU_H
+#define TOFU_TOFU_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tofu_export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TOFU_VERSION_MAJOR 0
+#define TOFU_VERSION_MINOR 1
+#define TOFU_VERSION_PATCH 0
+#define TOFU_VERSION (TOFU_VERSION_MAJOR * 10000 + TOFU_VERSION_MINOR * 100 + TOFU_VERSION_PATCH)
+
+/* ------------------------------------------------------------------ status */
+
+typedef enum tofu_status {
+  TOFU_OK = 0,
+  TOFU_E_INVALID_ARGUMENT = -1, /* a parameter is NULL, NaN, out of range  */
+  TOFU_E_OUT_OF_MEMORY = -2,
+  TOFU_E_IO = -3,               /* a file could not be opened or read      */
+  TOFU_E_PARSE = -4,            /* a file or string is malformed           */
+  TOFU_E_UNSUPPORTED = -5,      /* the optional part was not built         */
+  TOFU_E_UNSTABLE = -6,         /* tick rejected, state rolled back        */
+  TOFU_E_DEVICE = -7,           /* a haptic device reported a fault        */
+  TOFU_E_PLUGIN = -8,           /* a device plugin could not be loaded     */
+  TOFU_E_STATE = -9             /* the call is not valid in this state     */
+} tofu_status;
+
+/* MAJOR*10000 + MINOR*100 + PATCH of the library actually loaded. */
+TOFU_API uint32_t tofu_version(void);
+/* Name of a status ("TOFU_E_INVALID_ARGUMENT"); never NULL. */
+TOFU_API const char* tofu_status_string(tofu_status s);
+/* Thread-local sentence about the last failure on this thread ("" if none).
+   Valid until the next failing call on this thread. */
+TOFU_API const char* tofu_last_error(void);
+
+/* -------------------------------------------------------------------- mesh */
+
+typedef struct tofu_mesh tofu_mesh;
+
+typedef enum tofu_shape {
+  TOFU_SHAPE_BOX = 0,       /* size[0..2]: full extents along X, Y, Z       */
+  TOFU_SHAPE_SPHERE = 1,    /* radius                                       */
+  TOFU_SHAPE_CYLINDER = 2,  /* radius, height; axis along Y                 */
+  TOFU_SHAPE_TRIANGLES = 3  /* closed triangle mesh: vertices + triangles   */
+} tofu_shape;
+
+typedef struct tofu_mesh_def {
+  uint32_t struct_size;
+  tofu_shape shape;         /* default TOFU_SHAPE_BOX                       */
+  double size[3];           /* box extents, m (default 0.03 each)           */
+  double radius;            /* sphere / cylinder radius, m (default 0.02)   */
+  double height;            /* cylinder height, m (default 0.03)            */
+  /* TOFU_SHAPE_TRIANGLES: a closed, consistently oriented triangle surface.
+     The arrays are read during the build only. */
+  const double* vertices;   /* 3*vertex_count                               */
+  size_t vertex_count;
+  const uint32_t* triangles;/* 3*triangle_count vertex indices              */
+  size_t triangle_count;
+  /* Placement. Primitives are built with the centre of their bottom at
+     `origin` (default 0,0,0: bottom on y = 0, centred on the Y axis). A
+     triangle shape is moved the same way when place_on_ground is 1
+     (default), or kept in its own coordinates when 0. */
+  double origin[3];
+  int place_on_ground;
+  /* Network. */
+  double spacing;           /* FCC nearest-neighbour distance, m (0.0034)   */
+  double snap_distance;     /* nodes closer than this to the surface are
+                               moved onto it, m (0: spacing / 2)            */
+  uint32_t relax_iterations;/* bubble-mesh iterations per phase (40)        */
+  double min_tet_quality;   /* reject tets whose volume is below this
+                               fraction of the ideal lattice tet (0.05)     */
+} tofu_mesh_def;
+
+typedef struct tofu_mesh_info {
+  uint32_t struct_size;
+  size_t node_count;
+  size_t surface_node_count;
+  size_t spring_count;
+  size_t tet_count;
+  double edge_length_min;   /* rest lengths, m */
+  double edge_length_mean;
+  double edge_length_max;
+  double volume;            /* sum of tet volumes, m^3 */
+} tofu_mesh_info;
+
+/* The paper's object: 3 cm cube, 3.4 mm spacing, bottom face on y = 0. */
+TOFU_API tofu_mesh_def tofu_mesh_def_default(void);
+TOFU_API tofu_status tofu_mesh_build(const tofu_mesh_def* def, tofu_mesh** out);
+/* The shape from a .obj or .stl (ASCII or binary) file; def gives spacing,
+   placement and relaxation (its shape fields are ignored). def may be NULL. */
+TOFU_API tofu_status tofu_mesh_build_from_file(const char* path, const tofu_mesh_def* def,
+                                               tofu_mesh** out);
+/* Import an outside tetrahedral mesh (TetGen, gmsh): indices, orientation
+   (negative tets are refused, not flipped) and duplicates are checked. */
+TOFU_API tofu_status tofu_mesh_from_tets(const double* nodes, size_t node_count,
+                                         const uint32_t* tets, size_t tet_count,
+                                         tofu_mesh** out);
+/* A bare spring network without tets (chains, test rigs): node masses are
+   spread by rest length, each spring giving half of its share to each end. */
+TOFU_API tofu_status tofu_mesh_from_springs(const double* nodes, size_t node_count,
+                                            const uint32_t* springs, size_t spring_count,
+                                            tofu_mesh** out);
+TOFU_API void tofu_mesh_destroy(tofu_mesh* mesh);
+TOFU_API tofu_status tofu_mesh_get_info(const tofu_mesh* mesh, tofu_mesh_info* out);
+TOFU_API const double* tofu_mesh_rest_positions(const tofu_mesh* mesh); /* 3*node_count  */
+TOFU_API const uint32_t* tofu_mesh_springs(const tofu_mesh* mesh);      /* 2*spring_count */
+TOFU_API const double* tofu_mesh_rest_lengths(const tofu_mesh* mesh);   /* spring_count   */
+TOFU_API const uint32_t* tofu_mesh_tets(const tofu_mesh* mesh);         /* 4*tet_count    */
+TOFU_API const uint32_t* tofu_mesh_tet_springs(const tofu_mesh* mesh);  /* 6*tet_count: edges
+                                     (0,1) (0,2) (0,3) (1,2) (1,3) (2,3) of each tet */
+TOFU_API const uint8_t* tofu_mesh_surface_flags(const tofu_mesh* mesh); /* node_count     */
+
+/* -------------------------------------------------------------------- tool */
+
+typedef enum tofu_tool_shape {
+  TOFU_TOOL_CYLINDER = 0,   /* radius, length                               */
+  TOFU_TOOL_BOX = 1,        /* width (local X), depth (local Z), length     */
+  TOFU_TOOL_SPHERE = 2,     /* radius; centre at (0, radius, 0)             */
+  TOFU_TOOL_CONVEX_HULL = 3 /* convex hull of points (local frame)          */
+} tofu_tool_shape;
+
+/* A convex rigid tool. Local frame: axis along +Y, tip at the origin, so a
+   stick occupies 0 <= y <= length. */
+typedef struct tofu_tool_def {
+  uint32_t struct_size;
+  tofu_tool_shape shape;
+  double radius;            /* m */
+  double width;             /* m, box extent along local X */
+  double depth;             /* m, box extent along local Z */
+  double length;            /* m, along local +Y */
+  const double* points;     /* TOFU_TOOL_CONVEX_HULL: 3*point_count, copied */
+  size_t point_count;
+} tofu_tool_def;
+
+TOFU_API tofu_tool_def tofu_tool_round_stick(void);    /* 8 mm diameter, 50 mm  */
+TOFU_API tofu_tool_def tofu_tool_square_stick(void);   /* 6 x 6 mm, 50 mm       */
+TOFU_API tofu_tool_def tofu_tool_diagonal_stick(void); /* 3 x 10 mm, 50 mm      */
+
+/* ------------------------------------------------------------------- world */
+
+typedef struct tofu_world tofu_world;
+
+typedef enum tofu_integrator {
+  TOFU_INTEGRATOR_EXPONENTIAL = 0 /* eqs 3-4, exact for constant force      */
+} tofu_integrator;
+
+/* Parts a scene may switch off: an off part allocates nothing and costs
+   nothing per tick. */
+enum {
+  TOFU_FEATURE_CUTTING = 1u << 0,         /* eq 8                           */
+  TOFU_FEATURE_FRICTION = 1u << 1,        /* static / dynamic on tool+ground*/
+  TOFU_FEATURE_GROUND = 1u << 2,          /* the plane y = ground_height    */
+  TOFU_FEATURE_ENERGY = 1u << 3,          /* kinetic/potential in the report*/
+  TOFU_FEATURE_RENDER_GEOMETRY = 1u << 4, /* visible surface triangles      */
+  TOFU_FEATURE_ALL = 0x1Fu
+};
+
+typedef struct tofu_material {
+  double total_mass;        /* kg, spread over the nodes by volume (0.030)  */
+  double spring_k;          /* N/m, every spring (30)                       */
+  double damping_alpha;     /* alpha of eq 2 (30)                           */
+  double stretch_limit;     /* l_p of eq 8, > 1 (1.3)                       */
+  double friction_static;   /* (3.0)                                        */
+  double friction_dynamic;  /* <= friction_static (1.5)                     */
+} tofu_material;
+
+typedef struct tofu_world_def {
+  uint32_t struct_size;
+  tofu_material material;
+  double time_step;         /* tau, s (0.001)                               */
+  uint32_t substeps;        /* s >= 1 integration steps of tau/s per tick   */
+  tofu_integrator integrator;
+  double gravity[3];        /* m/s^2 (0, -9.81, 0)                          */
+  double ground_height;     /* m (0)                                        */
+  uint32_t force_filter_window; /* ticks averaged into F_b, eq 7 (5)        */
+  uint32_t features;        /* TOFU_FEATURE_* bits (TOFU_FEATURE_ALL)       */
+} tofu_world_def;
+
+typedef struct tofu_step_report {
+  uint32_t struct_size;
+  double time;                     /* s, simulated                          */
+  uint64_t tick;                   /* ticks done                            */
+  double tool_force[3];            /* N, eq 6: object on tool, this tick    */
+  double tool_force_filtered[3];   /* N, eq 7: mean of the last window      */
+  size_t contact_count;            /* nodes held on the tool                */
+  size_t ground_contact_count;     /* nodes held on the ground              */
+  size_t springs_cut_last_tick;
+  size_t springs_alive;
+  double kinetic_energy;           /* J (TOFU_FEATURE_ENERGY, else 0)       */
+  double potential_energy;         /* J: springs + gravity about y = 0      */
+} tofu_step_report;
+
+/* Table 1 of the paper, tau = 1 ms, all features on. */
+TOFU_API tofu_world_def tofu_world_def_default(void);
+/* The mesh must outlive the world; any number of worlds may share it. */
+TOFU_API tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world_def* def,
+                                       tofu_world** out);
+TOFU_API void tofu_world_destroy(tofu_world* world);
+/* Set or replace the tool (NULL: no tool). The tool starts at the origin
+   with identity orientation until a pose is set. */
+TOFU_API tofu_status tofu_world_set_tool(tofu_world* world, const tofu_tool_def* tool);
+/* Target pose of the tool for the next tick; orientation (w,x,y,z) may be
+   NULL for identity and is normalised. The first pose after set_tool places
+   the tool there at once (no sweep). */
+TOFU_API tofu_status tofu_world_set_tool_pose(tofu_world* world, const double position[3],
+                                              const double orientation[4]);
+TOFU_API tofu_status tofu_world_get_tool_pose(const tofu_world* world, double position[3],
+                                              double orientation[4]);
+/* Advance `ticks` fixed ticks of tau. */
+TOFU_API tofu_status tofu_world_step(tofu_world* world, uint32_t ticks);
+TOFU_API tofu_status tofu_world_get_report(const tofu_world* world, tofu_step_report* out);
+TOFU_API tofu_status tofu_world_get_def(const tofu_world* world, tofu_world_def* out);
+TOFU_API const tofu_mesh* tofu_world_mesh(const tofu_world* world);
+
+/* State arrays live in place for the world's whole life. */
+TOFU_API size_t tofu_world_node_count(const tofu_world* world);
+TOFU_API const double* tofu_world_positions(const tofu_world* world);   /* 3*node_count */
+TOFU_API const double* tofu_world_velocities(const tofu_world* world);  /* 3*node_count */
+TOFU_API const double* tofu_world_masses(const tofu_world* world);      /* m_i          */
+TOFU_API const double* tofu_world_damping(const tofu_world* world);     /* c_i, eq 2    */
+TOFU_API const uint8_t* tofu_world_spring_alive(const tofu_world* world); /* 0 = cut   */
+/* Overwrite positions and/or velocities (either may be NULL); every value
+   must be finite. Contacts are released. */
+TOFU_API tofu_status tofu_world_set_state(tofu_world* world, const double* positions,
+                                          const double* velocities);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TOFU_TOFU_H */

@@ -1,0 +1,253 @@
+// tofu_device_*: open a plugin, and the safety rules every force and pose
+// passes through, whatever the plugin.
+#include "device/device.h"
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <string>
+
+#if __has_include(<nlohmann/json.hpp>)
+#include <nlohmann/json.hpp>
+#define TOFU_DEVICE_HAVE_JSON 1
+#endif
+
+#include "core/error.h"
+
+namespace {
+
+tofu_status plugin_failed(tofu_device* d, tofu_status s, const char* what) {
+  d->errors.fetch_add(1, std::memory_order_relaxed);
+  const char* why = d->plugin.table.last_error(d->instance);
+  return tofu::fail(s == TOFU_OK ? TOFU_E_DEVICE : s, "device '%s': %s failed: %s",
+                    d->plugin.table.name, what, why ? why : "(no message)");
+}
+
+// The host checks the JSON itself so every plugin reports malformed text
+// the same way; unknown keys only the plugin can know.
+tofu_status check_config(const char* config) {
+#ifdef TOFU_DEVICE_HAVE_JSON
+  try {
+    nlohmann::json j = nlohmann::json::parse(config);
+    if (!j.is_object())
+      return tofu::fail(TOFU_E_PARSE, "device config must be a JSON object, got %s", j.type_name());
+  } catch (const nlohmann::json::parse_error& e) {
+    return tofu::fail(TOFU_E_PARSE, "device config is not valid JSON: %s", e.what());
+  }
+#else
+  (void)config;
+#endif
+  return TOFU_OK;
+}
+
+bool valid_pose(const tofu_device_state& s) {
+  for (double v : s.position)
+    if (!std::isfinite(v)) return false;
+  double n2 = 0;
+  for (double q : s.orientation) {
+    if (!std::isfinite(q)) return false;
+    n2 += q * q;
+  }
+  if (!(n2 > 1e-12)) return false;
+  for (double v : s.velocity)
+    if (!std::isfinite(v)) return false;
+  return std::isfinite(s.timestamp);
+}
+
+tofu_device_state origin_state() {
+  tofu_device_state s{};
+  s.struct_size = sizeof s;
+  s.orientation[0] = 1.0;
+  return s;
+}
+
+}  // namespace
+
+extern "C" tofu_status tofu_device_open(const char* name_or_path, const char* config_json,
+                                        tofu_device** out) {
+  TOFU_GUARD_BEGIN
+  if (out == nullptr) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  const char* config = config_json != nullptr ? config_json : "{}";
+  std::string path;
+  tofu_status s = tofu::find_plugin_file(name_or_path, &path);
+  if (s != TOFU_OK) return s;
+  s = check_config(config);
+  if (s != TOFU_OK) return s;
+
+  auto d = std::make_unique<tofu_device>();
+  s = tofu::load_plugin(path, &d->plugin);
+  if (s != TOFU_OK) return s;
+  const tofu_device_plugin& t = d->plugin.table;
+
+  char error[TOFU_PLUGIN_ERROR_SIZE] = "";
+  void* instance = nullptr;
+  s = t.create(config, &instance, error, sizeof error);
+  if (s != TOFU_OK || instance == nullptr) {
+    error[sizeof error - 1] = '\0';
+    s = tofu::fail(s == TOFU_OK ? TOFU_E_PLUGIN : s, "device '%s': %s", t.name,
+                   error[0] ? error : "create failed without a message");
+    tofu::unload_plugin(&d->plugin);  // t.name lives in the plugin: format first
+    return s;
+  }
+  d->instance = instance;
+  d->info.struct_size = sizeof d->info;
+  s = t.get_info(instance, &d->info);
+  if (s == TOFU_OK && !(std::isfinite(d->info.max_force) && d->info.max_force > 0))
+    s = tofu::fail(TOFU_E_PLUGIN, "device '%s' reports max_force %g N: must be finite and > 0",
+                   t.name, d->info.max_force);
+  else if (s != TOFU_OK)
+    s = plugin_failed(d.get(), s, "get_info");
+  if (s != TOFU_OK) {
+    t.destroy(instance);
+    tofu::unload_plugin(&d->plugin);
+    return s;
+  }
+  d->last_good = origin_state();
+  *out = d.release();
+  return TOFU_OK;
+  TOFU_GUARD_END
+}
+
+extern "C" void tofu_device_close(tofu_device* device) {
+  if (device == nullptr) return;
+  if (device->started) tofu_device_stop(device);
+  device->plugin.table.destroy(device->instance);
+  tofu::unload_plugin(&device->plugin);
+  delete device;
+}
+
+extern "C" tofu_status tofu_device_start(tofu_device* d) {
+  if (d == nullptr) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "device is NULL");
+  if (d->started) return tofu::fail(TOFU_E_STATE, "device '%s' is already started", d->plugin.table.name);
+  tofu_status s = d->plugin.table.start(d->instance);
+  if (s != TOFU_OK) return plugin_failed(d, s, "start");
+  d->started = true;
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_device_stop(tofu_device* d) {
+  if (d == nullptr) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "device is NULL");
+  if (!d->started) return TOFU_OK;
+  const double zero[3] = {0, 0, 0};
+  d->plugin.table.write_force(d->instance, zero);  // leave the hand free
+  for (int i = 0; i < 3; ++i) {
+    d->last_force[i] = 0;
+    d->sent[i].store(0.0, std::memory_order_relaxed);
+  }
+  d->started = false;
+  tofu_status s = d->plugin.table.stop(d->instance);
+  if (s != TOFU_OK) return plugin_failed(d, s, "stop");
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_device_read_state(tofu_device* d, tofu_device_state* out) {
+  if (d == nullptr || out == nullptr)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "device or out is NULL");
+  if (!d->started) return tofu::fail(TOFU_E_STATE, "device '%s' is not started", d->plugin.table.name);
+  tofu_device_state s = origin_state();
+  tofu_status st = d->plugin.table.read_state(d->instance, &s);
+  if (st != TOFU_OK) {
+    *out = d->last_good;
+    return plugin_failed(d, st, "read_state");
+  }
+  if (!valid_pose(s)) {
+    d->rejected.fetch_add(1, std::memory_order_relaxed);
+    *out = d->last_good;
+    return tofu::fail(TOFU_E_DEVICE,
+                      "device '%s' reported a non-finite pose (%g, %g, %g); kept the last good one",
+                      d->plugin.table.name, s.position[0], s.position[1], s.position[2]);
+  }
+  // Normalise here so every consumer gets a unit quaternion.
+  double n = std::sqrt(s.orientation[0] * s.orientation[0] + s.orientation[1] * s.orientation[1] +
+                       s.orientation[2] * s.orientation[2] + s.orientation[3] * s.orientation[3]);
+  for (double& q : s.orientation) q /= n;
+  s.struct_size = sizeof s;
+  d->last_good = s;
+  d->have_good = true;
+  d->reads.fetch_add(1, std::memory_order_relaxed);
+  *out = s;
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_device_write_force(tofu_device* d, const double force[3]) {
+  if (d == nullptr || force == nullptr)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "device or force is NULL");
+  if (!d->started) return tofu::fail(TOFU_E_STATE, "device '%s' is not started", d->plugin.table.name);
+  d->writes.fetch_add(1, std::memory_order_relaxed);
+  double f[3] = {force[0], force[1], force[2]};
+  tofu_status result = TOFU_OK;
+  if (!tofu::finite3(f)) {
+    // Never let a NaN reach a motor: send zero and say so.
+    d->nonfinite.fetch_add(1, std::memory_order_relaxed);
+    result = tofu::fail(TOFU_E_INVALID_ARGUMENT,
+                        "force (%g, %g, %g) has a non-finite component: zero force sent", f[0],
+                        f[1], f[2]);
+    f[0] = f[1] = f[2] = 0;
+  }
+  if (d->max_force_step > 0) {
+    double dx = f[0] - d->last_force[0], dy = f[1] - d->last_force[1], dz = f[2] - d->last_force[2];
+    double step = std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (step > d->max_force_step) {
+      double k = d->max_force_step / step;
+      f[0] = d->last_force[0] + dx * k;
+      f[1] = d->last_force[1] + dy * k;
+      f[2] = d->last_force[2] + dz * k;
+      d->rate_limited.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  double norm = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+  if (norm > d->info.max_force) {
+    double k = d->info.max_force / norm;
+    for (double& c : f) c *= k;
+    d->clamped.fetch_add(1, std::memory_order_relaxed);
+  }
+  tofu_status s = d->plugin.table.write_force(d->instance, f);
+  for (int i = 0; i < 3; ++i) {
+    d->last_force[i] = f[i];
+    d->sent[i].store(f[i], std::memory_order_relaxed);
+  }
+  if (s != TOFU_OK) return plugin_failed(d, s, "write_force");
+  return result;
+}
+
+extern "C" tofu_status tofu_device_set_force_rate_limit(tofu_device* d, double max_step) {
+  if (d == nullptr) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "device is NULL");
+  if (!(std::isfinite(max_step) && max_step >= 0))
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "force rate limit must be finite and >= 0, got %g",
+                      max_step);
+  d->max_force_step = max_step;
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_device_get_info(const tofu_device* d, tofu_device_info* out) {
+  if (d == nullptr || out == nullptr)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "device or out is NULL");
+  *out = d->info;
+  return TOFU_OK;
+}
+
+extern "C" const char* tofu_device_name(const tofu_device* d) {
+  return d != nullptr ? d->plugin.table.name : "";
+}
+
+extern "C" const char* tofu_device_description(const tofu_device* d) {
+  return d != nullptr && d->plugin.table.description != nullptr ? d->plugin.table.description : "";
+}
+
+extern "C" tofu_status tofu_device_get_stats(const tofu_device* d, tofu_device_stats* out) {
+  if (d == nullptr || out == nullptr)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "device or out is NULL");
+  tofu_device_stats s{};
+  s.struct_size = sizeof s;
+  s.reads = d->reads.load(std::memory_order_relaxed);
+  s.writes = d->writes.load(std::memory_order_relaxed);
+  s.clamped_forces = d->clamped.load(std::memory_order_relaxed);
+  s.rate_limited_forces = d->rate_limited.load(std::memory_order_relaxed);
+  s.nonfinite_forces = d->nonfinite.load(std::memory_order_relaxed);
+  s.rejected_poses = d->rejected.load(std::memory_order_relaxed);
+  s.device_errors = d->errors.load(std::memory_order_relaxed);
+  for (int i = 0; i < 3; ++i) s.last_force_sent[i] = d->sent[i].load(std::memory_order_relaxed);
+  *out = s;
+  return TOFU_OK;
+}

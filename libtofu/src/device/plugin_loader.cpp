@@ -1,0 +1,158 @@
+#include "device/plugin_loader.h"
+
+#include <dlfcn.h>
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <cstring>
+
+#include "core/error.h"
+
+#ifndef TOFU_INSTALL_PLUGIN_DIR
+#define TOFU_INSTALL_PLUGIN_DIR "/usr/local/lib/tofu/plugins"
+#endif
+
+namespace tofu {
+
+std::vector<std::string> plugin_search_dirs() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("TOFU_PLUGIN_PATH")) {
+    std::string list = env;
+    size_t begin = 0;
+    while (begin <= list.size()) {
+      size_t end = list.find(':', begin);
+      if (end == std::string::npos) end = list.size();
+      std::string dir = list.substr(begin, end - begin);
+      // Empty or relative entries would mean the current directory: a
+      // planted library there must never be loaded.
+      if (!dir.empty() && dir[0] == '/') dirs.push_back(dir);
+      begin = end + 1;
+    }
+  }
+  dirs.push_back(TOFU_INSTALL_PLUGIN_DIR);
+  return dirs;
+}
+
+std::string plugin_file_name(const std::string& name) {
+  return TOFU_PLUGIN_FILE_PREFIX + name + TOFU_PLUGIN_FILE_SUFFIX;
+}
+
+tofu_status find_plugin_file(const char* name_or_path, std::string* path) {
+  if (name_or_path == nullptr || name_or_path[0] == '\0')
+    return fail(TOFU_E_INVALID_ARGUMENT, "device plugin name is NULL or empty");
+  if (std::strchr(name_or_path, '/') != nullptr) {
+    *path = name_or_path;
+    return TOFU_OK;
+  }
+  std::string searched;
+  for (const std::string& dir : plugin_search_dirs()) {
+    std::string candidate = dir + "/" + plugin_file_name(name_or_path);
+    struct stat st;
+    if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+      *path = candidate;
+      return TOFU_OK;
+    }
+    searched += searched.empty() ? dir : ":" + dir;
+  }
+  return fail(TOFU_E_PLUGIN, "device plugin '%s' not found: no %s in %s (set TOFU_PLUGIN_PATH)",
+              name_or_path, plugin_file_name(name_or_path).c_str(), searched.c_str());
+}
+
+namespace {
+
+// A plugin runs with the host's rights: a file others can rewrite is a way
+// in. (stat then dlopen leaves a window; the directory is the user's to guard.)
+tofu_status check_permissions(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0)
+    return fail(TOFU_E_PLUGIN, "device plugin file %s: %s", path.c_str(), std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    return fail(TOFU_E_PLUGIN, "device plugin %s is not a regular file", path.c_str());
+  if (st.st_mode & (S_IWGRP | S_IWOTH))
+    return fail(TOFU_E_PLUGIN,
+                "refusing device plugin %s: it is writable by group or others (mode %04o); "
+                "run chmod go-w on it",
+                path.c_str(), static_cast<unsigned>(st.st_mode & 07777));
+  return TOFU_OK;
+}
+
+tofu_status check_table(const std::string& path, const tofu_device_plugin* t) {
+  if (t == nullptr)
+    return fail(TOFU_E_PLUGIN, "device plugin %s: " TOFU_PLUGIN_ENTRY_SYMBOL "() returned NULL",
+                path.c_str());
+  const uint32_t major = t->abi_version >> 16, minor = t->abi_version & 0xFFFFu;
+  if (major != TOFU_PLUGIN_ABI_MAJOR)
+    return fail(TOFU_E_PLUGIN,
+                "device plugin %s speaks plugin ABI %u.%u; this libtofu needs major version %u",
+                path.c_str(), major, minor, TOFU_PLUGIN_ABI_MAJOR);
+  if (t->struct_size < TOFU_PLUGIN_MIN_STRUCT_SIZE)
+    return fail(TOFU_E_PLUGIN,
+                "device plugin %s: its table is %u bytes, smaller than the %zu of ABI %u.0",
+                path.c_str(), t->struct_size, static_cast<size_t>(TOFU_PLUGIN_MIN_STRUCT_SIZE),
+                TOFU_PLUGIN_ABI_MAJOR);
+  return TOFU_OK;
+}
+
+tofu_status check_callbacks(const std::string& path, const tofu_device_plugin& t) {
+  const char* missing = nullptr;
+  if (t.name == nullptr) missing = "name";
+  else if (t.create == nullptr) missing = "create";
+  else if (t.destroy == nullptr) missing = "destroy";
+  else if (t.start == nullptr) missing = "start";
+  else if (t.stop == nullptr) missing = "stop";
+  else if (t.read_state == nullptr) missing = "read_state";
+  else if (t.write_force == nullptr) missing = "write_force";
+  else if (t.get_info == nullptr) missing = "get_info";
+  else if (t.last_error == nullptr) missing = "last_error";
+  if (missing != nullptr)
+    return fail(TOFU_E_PLUGIN, "device plugin %s: its table has no %s", path.c_str(), missing);
+  return TOFU_OK;
+}
+
+}  // namespace
+
+tofu_status load_plugin(const std::string& path, LoadedPlugin* out) {
+  tofu_status s = check_permissions(path);
+  if (s != TOFU_OK) return s;
+  void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    const char* why = ::dlerror();
+    return fail(TOFU_E_PLUGIN, "cannot load device plugin: %s", why ? why : path.c_str());
+  }
+  ::dlerror();
+  void* symbol = ::dlsym(handle, TOFU_PLUGIN_ENTRY_SYMBOL);
+  if (symbol == nullptr) {
+    const char* why = ::dlerror();
+    s = fail(TOFU_E_PLUGIN, "device plugin %s has no entry point " TOFU_PLUGIN_ENTRY_SYMBOL ": %s",
+             path.c_str(), why ? why : "symbol is NULL");
+    ::dlclose(handle);
+    return s;
+  }
+  tofu_device_plugin_entry_fn entry;
+  static_assert(sizeof entry == sizeof symbol, "function and data pointers differ");
+  std::memcpy(&entry, &symbol, sizeof entry);  // POSIX: dlsym's pointer is the function
+  const tofu_device_plugin* table = entry();
+  s = check_table(path, table);
+  if (s == TOFU_OK) {
+    // A newer minor appends fields: copy what this host knows.
+    std::memset(&out->table, 0, sizeof out->table);
+    std::memcpy(&out->table, table, std::min<size_t>(table->struct_size, sizeof out->table));
+    s = check_callbacks(path, out->table);
+  }
+  if (s != TOFU_OK) {
+    ::dlclose(handle);
+    return s;
+  }
+  out->handle = handle;
+  out->path = path;
+  return TOFU_OK;
+}
+
+void unload_plugin(LoadedPlugin* plugin) {
+  if (plugin != nullptr && plugin->handle != nullptr) {
+    ::dlclose(plugin->handle);
+    plugin->handle = nullptr;
+  }
+}
+
+}  // namespace tofu

@@ -1,0 +1,361 @@
+// tofu_runner: one world and one device on a real-time servo thread.
+//
+// Each period: read the device, set the tool's target, tick the world once,
+// write the filtered reaction force, publish a snapshot. Deadlines are
+// absolute on CLOCK_MONOTONIC; on an overrun the missed deadlines are
+// skipped (see tofu_device.h), never made up in a burst.
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <new>
+#include <thread>
+
+#include "core/error.h"
+#include "device/device.h"
+#include "device/snapshot_buffer.h"
+#include "device/timing_stats.h"
+#include "tofu/tofu_device.h"
+
+namespace {
+
+int64_t now_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+void sleep_until_ns(int64_t t) {
+  timespec ts;
+  ts.tv_sec = static_cast<time_t>(t / 1000000000);
+  ts.tv_nsec = static_cast<long>(t % 1000000000);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+// The checksum of tofu_snapshot_checksum, over raw arrays.
+uint64_t checksum_of(uint64_t tick, const double* positions, size_t node_count,
+                     const uint8_t* alive, size_t spring_count) {
+  const uint64_t prime = 0x100000001b3ull;
+  uint64_t h = 0xcbf29ce484222325ull ^ tick;
+  for (size_t i = 0; i < 3 * node_count; ++i) {
+    uint64_t w;
+    std::memcpy(&w, &positions[i], sizeof w);
+    h = (h ^ w) * prime;
+  }
+  for (size_t i = 0; i < spring_count; i += 8) {
+    uint64_t w = 0;
+    std::memcpy(&w, alive + i, std::min<size_t>(8, spring_count - i));
+    h = (h ^ w) * prime;
+  }
+  return h;
+}
+
+}  // namespace
+
+struct tofu_runner {
+  tofu_world* world = nullptr;
+  tofu_device* device = nullptr;
+  tofu_runner_def def{};
+  int64_t period_ns = 0;
+  size_t node_count = 0, spring_count = 0;
+
+  std::thread thread;
+  std::atomic<bool> running{false};  // the servo loops while set
+  bool started_device = false;       // runner start started the device
+  std::atomic<int> realtime{0};
+
+  tofu::TimingStats stats;
+  tofu::SnapshotBuffer snapshots;
+  std::mutex reader_mutex;           // readers only; the servo never takes it
+  uint64_t runner_tick = 0;          // servo thread's
+
+  std::mutex error_mutex;            // try_lock on the servo side
+  char last_error[512] = "";
+
+  void note_error(std::atomic<uint64_t>& counter) {
+    tofu::TimingStats::bump(counter);
+    if (error_mutex.try_lock()) {  // never wait: a message may be lost, not a tick
+      std::snprintf(last_error, sizeof last_error, "%s", tofu_last_error());
+      error_mutex.unlock();
+    }
+  }
+
+  void tick(int64_t wake);
+  void servo();
+};
+
+void tofu_runner::tick(int64_t wake) {
+  tofu_device_state state{};
+  state.struct_size = sizeof state;
+  tofu_status s = tofu_device_read_state(device, &state);
+  if (s != TOFU_OK) note_error(stats.device_errors);
+  // Before the first good sample there is no pose to follow: leave the tool.
+  if (device->have_good) {
+    if (tofu_world_set_tool_pose(world, state.position, state.orientation) != TOFU_OK)
+      note_error(stats.world_errors);
+  }
+  if (tofu_world_step(world, 1) != TOFU_OK) note_error(stats.world_errors);
+  tofu_step_report report{};
+  report.struct_size = sizeof report;
+  tofu_world_get_report(world, &report);
+  // eq 7: the object's force on the tool is what the hand must feel.
+  double force[3];
+  for (int i = 0; i < 3; ++i) force[i] = def.force_scale * report.tool_force_filtered[i];
+  if (tofu_device_write_force(device, force) != TOFU_OK) note_error(stats.device_errors);
+
+  ++runner_tick;
+  tofu::SnapshotSlot& slot = snapshots.back();
+  slot.tick = report.tick;
+  slot.runner_tick = runner_tick;
+  std::memcpy(slot.positions.data(), tofu_world_positions(world), 3 * node_count * sizeof(double));
+  if (spring_count > 0)
+    std::memcpy(slot.spring_alive.data(), tofu_world_spring_alive(world), spring_count);
+  std::memcpy(slot.tool_position, state.position, sizeof slot.tool_position);
+  std::memcpy(slot.tool_orientation, state.orientation, sizeof slot.tool_orientation);
+  slot.buttons = state.buttons;
+  for (int i = 0; i < 3; ++i) slot.force_sent[i] = device->last_force[i];
+  slot.report = report;
+  slot.checksum = checksum_of(slot.tick, slot.positions.data(), node_count,
+                              slot.spring_alive.data(), spring_count);
+  snapshots.publish();
+
+  tofu::TimingStats::bump(stats.ticks);
+  if (stats.first_ns.load(std::memory_order_relaxed) == 0)
+    stats.first_ns.store(static_cast<uint64_t>(wake), std::memory_order_relaxed);
+  stats.last_ns.store(static_cast<uint64_t>(wake), std::memory_order_relaxed);
+}
+
+void tofu_runner::servo() {
+  if (def.realtime_priority > 0) {
+    sched_param p{};
+    p.sched_priority = def.realtime_priority;
+    // Silently stay at normal priority without the right (EPERM).
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0)
+      realtime.store(1, std::memory_order_relaxed);
+  }
+  int64_t deadline = now_ns();
+  int64_t last_wake = 0, last_deadline = 0;
+  while (running.load(std::memory_order_acquire)) {
+    sleep_until_ns(deadline);
+    const int64_t wake = now_ns();
+    if (last_wake != 0) {
+      // Period jitter: the measured period minus the nominal one (a whole
+      // number of periods after a skip).
+      stats.add_jitter((wake - last_wake) - (deadline - last_deadline));
+    }
+    last_wake = wake;
+    last_deadline = deadline;
+
+    tick(wake);
+
+    const int64_t end = now_ns();
+    stats.add_work(end - wake);
+    deadline += period_ns;
+    if (end > deadline) {
+      // Overrun: skip to the first deadline still ahead, on the same grid.
+      const int64_t missed = (end - deadline) / period_ns + 1;
+      deadline += missed * period_ns;
+      tofu::TimingStats::bump(stats.overruns);
+      stats.missed_periods.store(stats.missed_periods.load(std::memory_order_relaxed) +
+                                     static_cast<uint64_t>(missed),
+                                 std::memory_order_relaxed);
+    }
+  }
+}
+
+extern "C" tofu_runner_def tofu_runner_def_default(void) {
+  tofu_runner_def d{};
+  d.struct_size = sizeof d;
+  d.period = 0.0;
+  d.realtime_priority = 80;
+  d.force_scale = 1.0;
+  d.start_device = 1;
+  return d;
+}
+
+extern "C" tofu_snapshot tofu_snapshot_default(void) {
+  tofu_snapshot s{};
+  s.struct_size = sizeof s;
+  s.tool_orientation[0] = 1.0;
+  s.report.struct_size = sizeof s.report;
+  return s;
+}
+
+extern "C" tofu_status tofu_runner_create(tofu_world* world, tofu_device* device,
+                                          const tofu_runner_def* def, tofu_runner** out) {
+  TOFU_GUARD_BEGIN
+  if (world == nullptr || device == nullptr || out == nullptr)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world, device or out is NULL");
+  tofu_runner_def d = tofu_runner_def_default();
+  if (def != nullptr) {
+    if (def->struct_size < sizeof(uint32_t) || def->struct_size > sizeof d)
+      return tofu::fail(TOFU_E_INVALID_ARGUMENT,
+                        "tofu_runner_def.struct_size is %u: make it with tofu_runner_def_default()",
+                        def->struct_size);
+    std::memcpy(&d, def, def->struct_size);
+  }
+  if (d.period == 0.0) {
+    tofu_world_def wd{};
+    wd.struct_size = sizeof wd;
+    tofu_status s = tofu_world_get_def(world, &wd);
+    if (s != TOFU_OK) return s;
+    d.period = wd.time_step;
+  }
+  if (!(std::isfinite(d.period) && d.period >= 1e-5 && d.period <= 1.0))
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "runner period must be in [10 us, 1 s], got %g s",
+                      d.period);
+  if (!std::isfinite(d.force_scale))
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "force_scale must be finite, got %g", d.force_scale);
+  if (d.realtime_priority < 0 || d.realtime_priority > 99)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "realtime_priority must be in [0, 99], got %d",
+                      d.realtime_priority);
+  tofu_mesh_info mi{};
+  mi.struct_size = sizeof mi;
+  tofu_status s = tofu_mesh_get_info(tofu_world_mesh(world), &mi);
+  if (s != TOFU_OK) return s;
+
+  auto r = std::make_unique<tofu_runner>();
+  r->world = world;
+  r->device = device;
+  r->def = d;
+  r->period_ns = static_cast<int64_t>(std::llround(d.period * 1e9));
+  r->node_count = tofu_world_node_count(world);
+  r->spring_count = mi.spring_count;
+  r->snapshots.resize(r->node_count, r->spring_count);
+  *out = r.release();
+  return TOFU_OK;
+  TOFU_GUARD_END
+}
+
+extern "C" tofu_status tofu_runner_start(tofu_runner* r) {
+  TOFU_GUARD_BEGIN
+  if (r == nullptr) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "runner is NULL");
+  if (r->running.load()) return tofu::fail(TOFU_E_STATE, "runner is already running");
+  if (r->def.start_device && !r->device->started) {
+    tofu_status s = tofu_device_start(r->device);
+    if (s != TOFU_OK) return s;
+    r->started_device = true;
+  } else if (!r->device->started) {
+    return tofu::fail(TOFU_E_STATE, "device is not started and start_device is 0");
+  }
+  r->stats.reset();
+  r->realtime.store(0);
+  r->runner_tick = 0;
+  r->running.store(true, std::memory_order_release);
+  try {
+    r->thread = std::thread([r] { r->servo(); });
+  } catch (const std::system_error& e) {
+    r->running.store(false);
+    if (r->started_device) {
+      tofu_device_stop(r->device);
+      r->started_device = false;
+    }
+    return tofu::fail(TOFU_E_STATE, "cannot start the servo thread: %s", e.what());
+  }
+  return TOFU_OK;
+  TOFU_GUARD_END
+}
+
+extern "C" tofu_status tofu_runner_stop(tofu_runner* r) {
+  if (r == nullptr) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "runner is NULL");
+  if (!r->thread.joinable()) return TOFU_OK;
+  r->running.store(false, std::memory_order_release);
+  r->thread.join();  // at most one period plus one tick
+  tofu_status s = TOFU_OK;
+  if (r->device->started) {
+    const double zero[3] = {0, 0, 0};
+    tofu_device_write_force(r->device, zero);
+  }
+  if (r->started_device) {
+    s = tofu_device_stop(r->device);
+    r->started_device = false;
+  }
+  return s;
+}
+
+extern "C" void tofu_runner_destroy(tofu_runner* r) {
+  if (r == nullptr) return;
+  tofu_runner_stop(r);
+  delete r;
+}
+
+extern "C" tofu_status tofu_runner_get_stats(const tofu_runner* r, tofu_runner_stats* out) {
+  if (r == nullptr || out == nullptr)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "runner or out is NULL");
+  const tofu::TimingStats& t = r->stats;
+  tofu_runner_stats s{};
+  s.struct_size = sizeof s;
+  s.ticks = t.ticks.load(std::memory_order_relaxed);
+  s.overruns = t.overruns.load(std::memory_order_relaxed);
+  s.missed_periods = t.missed_periods.load(std::memory_order_relaxed);
+  s.device_errors = t.device_errors.load(std::memory_order_relaxed);
+  s.world_errors = t.world_errors.load(std::memory_order_relaxed);
+  const uint64_t first = t.first_ns.load(std::memory_order_relaxed);
+  const uint64_t last = t.last_ns.load(std::memory_order_relaxed);
+  if (s.ticks > 1 && last > first)
+    s.achieved_rate = static_cast<double>(s.ticks - 1) / (static_cast<double>(last - first) * 1e-9);
+  s.jitter_p50_us = t.jitter_quantile_us(0.50);
+  s.jitter_p99_us = t.jitter_quantile_us(0.99);
+  s.jitter_max_us = static_cast<double>(t.jitter_max_ns.load(std::memory_order_relaxed)) * 1e-3;
+  if (s.ticks > 0)
+    s.tick_mean_us = static_cast<double>(t.work_sum_ns.load(std::memory_order_relaxed)) * 1e-3 /
+                     static_cast<double>(s.ticks);
+  s.tick_max_us = static_cast<double>(t.work_max_ns.load(std::memory_order_relaxed)) * 1e-3;
+  s.realtime = r->realtime.load(std::memory_order_relaxed);
+  s.running = r->running.load(std::memory_order_relaxed) ? 1 : 0;
+  *out = s;
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_runner_last_error(const tofu_runner* r, char* buffer, size_t size) {
+  if (r == nullptr || buffer == nullptr || size == 0)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "runner or buffer is NULL, or size is 0");
+  auto* mr = const_cast<tofu_runner*>(r);  // the mutex only guards the message
+  std::lock_guard<std::mutex> lock(mr->error_mutex);
+  std::snprintf(buffer, size, "%s", mr->last_error);
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_runner_snapshot(tofu_runner* r, tofu_snapshot* io) {
+  if (r == nullptr || io == nullptr)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "runner or snapshot is NULL");
+  if (io->struct_size != sizeof *io)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT,
+                      "tofu_snapshot.struct_size is %u, expected %zu: use tofu_snapshot_default()",
+                      io->struct_size, sizeof *io);
+  io->node_count = r->node_count;
+  io->spring_count = r->spring_count;
+  if (io->positions != nullptr && io->node_capacity < r->node_count)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "positions buffer holds %zu nodes, need %zu",
+                      io->node_capacity, r->node_count);
+  if (io->spring_alive != nullptr && io->spring_capacity < r->spring_count)
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "spring_alive buffer holds %zu springs, need %zu",
+                      io->spring_capacity, r->spring_count);
+  std::lock_guard<std::mutex> lock(r->reader_mutex);
+  const tofu::SnapshotSlot& slot = r->snapshots.take();
+  io->tick = slot.tick;
+  io->runner_tick = slot.runner_tick;
+  if (io->positions != nullptr)
+    std::memcpy(io->positions, slot.positions.data(), 3 * r->node_count * sizeof(double));
+  if (io->spring_alive != nullptr && r->spring_count > 0)
+    std::memcpy(io->spring_alive, slot.spring_alive.data(), r->spring_count);
+  std::memcpy(io->tool_position, slot.tool_position, sizeof io->tool_position);
+  std::memcpy(io->tool_orientation, slot.tool_orientation, sizeof io->tool_orientation);
+  io->buttons = slot.buttons;
+  std::memcpy(io->force_sent, slot.force_sent, sizeof io->force_sent);
+  io->report = slot.report;
+  io->checksum = slot.checksum;
+  return TOFU_OK;
+}
+
+extern "C" uint64_t tofu_snapshot_checksum(const tofu_snapshot* s) {
+  if (s == nullptr || s->positions == nullptr || s->spring_alive == nullptr) return 0;
+  return checksum_of(s->tick, s->positions, s->node_count, s->spring_alive, s->spring_count);
+}

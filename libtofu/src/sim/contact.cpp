@@ -1,0 +1,163 @@
+// Step 2 of a tick (paper section 2.4): nodes inside the tool are moved
+// along the tool's motion onto its surface (or by the shortest way out when
+// the tool did not carry them in), nodes under the ground onto the ground.
+// A held node then keeps its contact from tick to tick while the network
+// pushes it against the body; Coulomb friction decides how it is held:
+//   |f_t| <= mu_s f_n : stuck, carried with the body for the whole tick;
+//   otherwise         : sliding, integrated in the tangent plane under
+//                       f_t - mu_d f_n t (t along f_t), then put back on it;
+//   f_n <= 0          : released, free again.
+// f is the node's total force (springs + gravity) at the start of the tick.
+#include <cmath>
+
+#include "sim/world.h"
+
+namespace tofu {
+namespace {
+
+const Eigen::Vector3d kUp(0, 1, 0);
+
+struct Friction {
+  double stat, dyn;
+};
+
+Friction friction_of(const tofu_world& w) {
+  if (!(w.def.features & TOFU_FEATURE_FRICTION)) return {0.0, 0.0};  // frictionless sliding
+  return {w.def.material.friction_static, w.def.material.friction_dynamic};
+}
+
+Eigen::Vector3d node_position(const tofu_world& w, uint32_t i) {
+  const double* x = &w.positions[3 * size_t(i)];
+  return {x[0], x[1], x[2]};
+}
+
+void set_node(tofu_world& w, uint32_t i, const Eigen::Vector3d& x, const Eigen::Vector3d& v) {
+  for (int d = 0; d < 3; ++d) {
+    w.positions[3 * size_t(i) + d] = x[d];
+    w.velocities[3 * size_t(i) + d] = v[d];
+  }
+}
+
+// Decide stuck / sliding / released for a contact kept from the last tick;
+// returns false when released. Puts a held node on its body at the new pose.
+bool hold_contact(tofu_world& w, Contact& c, const Pose& tool_from, const Friction& mu) {
+  const uint32_t i = c.node;
+  const Eigen::Vector3d g(w.def.gravity[0], w.def.gravity[1], w.def.gravity[2]);
+  const Eigen::Vector3d f = spring_force_at(w, i) + w.masses[i] * g;
+  const bool on_tool = c.body == kTool;
+  const Pose& to = w.tool.pose;
+  const Eigen::Vector3d n = on_tool ? to.direction_to_world(c.normal) : kUp;
+  const double fn = -f.dot(n);  // how hard the node is pressed onto the body
+  if (fn <= 0) return false;
+  const Eigen::Vector3d ft = f + fn * n;
+  const double ft_norm = ft.norm();
+  const Eigen::Vector3d x_new = on_tool ? to.to_world(c.anchor) : c.anchor;
+  const Eigen::Vector3d body_velocity =
+      on_tool ? Eigen::Vector3d((x_new - tool_from.to_world(c.anchor)) / w.def.time_step)
+              : Eigen::Vector3d::Zero();
+  if (ft_norm <= mu.stat * fn) {
+    c.hold = kStuck;
+    c.slide_force.setZero();
+    set_node(w, i, x_new, body_velocity);
+  } else {
+    c.hold = kSliding;
+    c.slide_force = fn * n - (ft_norm > 0 ? Eigen::Vector3d(mu.dyn * fn * ft / ft_norm) : Eigen::Vector3d::Zero());
+    // Keep the node's tangential velocity; its normal velocity is the body's.
+    Eigen::Vector3d v(&w.velocities[3 * size_t(i)]);
+    v -= (v - body_velocity).dot(n) * n;
+    set_node(w, i, x_new, v);
+  }
+  return true;
+}
+
+void add_tool_contacts(tofu_world& w, const Pose& from) {
+  const ToolShape& shape = *w.tool.shape;
+  const Pose& to = w.tool.pose;
+  const size_t n = w.masses.size();
+  const double tau = w.def.time_step;
+  // Along the motion only when the tool moved; a tool that only turned, or
+  // stood still, pushes nodes out by the shortest way.
+  const bool translated = (to.position - from.position).squaredNorm() > 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (w.hold[i] != kFree) continue;
+    const Eigen::Vector3d x = node_position(w, uint32_t(i));
+    const Eigen::Vector3d q1 = to.to_local(x);
+    if ((q1.array() <= shape.bounds_min.array()).any() || (q1.array() >= shape.bounds_max.array()).any()) continue;
+    if (!shape.contains(q1)) continue;
+    // Where the node sat in the tool's frame before the move: outside means
+    // the tool swept over it, so it goes back along the motion.
+    const Eigen::Vector3d q0 = from.to_local(x);
+    Eigen::Vector3d surface, normal;
+    if (!translated || shape.contains(q0)) {
+      const SurfacePoint sp = shape.nearest_surface(q1);
+      surface = sp.point, normal = sp.normal;
+    } else {
+      surface = shape.exit_point(q1, q0);
+      normal = shape.normal_at(surface);
+    }
+    const Eigen::Vector3d x_new = to.to_world(surface);
+    const Eigen::Vector3d v_new = (x_new - from.to_world(surface)) / tau;
+    set_node(w, uint32_t(i), x_new, v_new);
+    w.hold[i] = kStuck;
+    w.contacts.push_back(Contact{uint32_t(i), kTool, kStuck, surface, normal, Eigen::Vector3d::Zero()});
+  }
+}
+
+void add_ground_contacts(tofu_world& w) {
+  const size_t n = w.masses.size();
+  const double ground = w.def.ground_height;
+  for (size_t i = 0; i < n; ++i) {
+    if (w.hold[i] != kFree || w.positions[3 * i + 1] >= ground) continue;
+    Eigen::Vector3d x = node_position(w, uint32_t(i));
+    x.y() = ground;
+    set_node(w, uint32_t(i), x, Eigen::Vector3d::Zero());
+    w.hold[i] = kStuck;
+    w.contacts.push_back(Contact{uint32_t(i), kGround, kStuck, x, kUp, Eigen::Vector3d::Zero()});
+  }
+}
+
+}  // namespace
+
+void update_contacts(tofu_world& w, const Pose& tool_from) {
+  const Friction mu = friction_of(w);
+  size_t kept = 0;
+  for (Contact& c : w.contacts) {
+    const bool keep = c.hold != kFree && hold_contact(w, c, tool_from, mu);
+    w.hold[c.node] = keep ? c.hold : kFree;
+    if (keep) w.contacts[kept++] = c;
+  }
+  w.contacts.resize(kept);
+  if (w.tool.shape && w.tool.placed) add_tool_contacts(w, tool_from);
+  if (w.def.features & TOFU_FEATURE_GROUND) add_ground_contacts(w);
+}
+
+void project_sliding_contacts(tofu_world& w) {
+  const Pose& to = w.tool.pose;
+  for (Contact& c : w.contacts) {
+    if (c.hold != kSliding) continue;
+    const uint32_t i = c.node;
+    Eigen::Vector3d x = node_position(w, i);
+    Eigen::Vector3d v(&w.velocities[3 * size_t(i)]);
+    if (c.body == kGround) {
+      x.y() = w.def.ground_height;
+      v.y() = 0;
+      c.anchor = x;
+    } else {
+      const Eigen::Vector3d q = to.to_local(x);
+      if (!w.tool.shape->contains(q)) {  // slid off the tool: free again
+        c.hold = kFree;
+        w.hold[i] = kFree;
+        continue;
+      }
+      const SurfacePoint sp = w.tool.shape->nearest_surface(q);
+      c.anchor = sp.point;
+      c.normal = sp.normal;
+      const Eigen::Vector3d n = to.direction_to_world(sp.normal);
+      x = to.to_world(sp.point);
+      v -= v.dot(n) * n;  // the tool is still within the tick
+    }
+    set_node(w, i, x, v);
+  }
+}
+
+}  // namespace tofu

@@ -1,0 +1,37 @@
+// Energy bookkeeping (TOFU_FEATURE_ENERGY): kinetic sum m v^2/2; potential
+// = elastic sum k (l - l0)^2/2 over live springs + gravity -m g.x (zero at
+// the origin).
+#include <cmath>
+
+#include "sim/world.h"
+
+namespace tofu {
+
+void update_energy(tofu_world& w) {
+  const tofu_mesh& mesh = *w.mesh;
+  const size_t n = w.masses.size(), s = mesh.spring_count();
+  const double* x = w.positions.data();
+  const double* v = w.velocities.data();
+  const double* g = w.def.gravity;
+  double kinetic = 0, potential = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double m = w.masses[i];
+    const double* vi = v + 3 * i;
+    const double* xi = x + 3 * i;
+    kinetic += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
+    potential -= m * (g[0] * xi[0] + g[1] * xi[1] + g[2] * xi[2]);
+  }
+  const double k = w.def.material.spring_k;
+  for (size_t e = 0; e < s; ++e) {
+    if (!w.spring_alive[e]) continue;
+    const double* a = x + 3 * size_t(mesh.springs[2 * e]);
+    const double* b = x + 3 * size_t(mesh.springs[2 * e + 1]);
+    const double stretch = std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
+                                     (b[2] - a[2]) * (b[2] - a[2])) - mesh.rest_lengths[e];
+    potential += 0.5 * k * stretch * stretch;
+  }
+  w.report.kinetic_energy = kinetic;
+  w.report.potential_energy = potential;
+}
+
+}  // namespace tofu

@@ -1,0 +1,68 @@
+// Step 3: the paper's exponential integration (eqs 3-4) of m dv/dt + c v = f
+// over a substep h with f held constant, which is exact for constant f:
+//   a = c/m, phi = (1 - e^{-a h})/a,
+//   v = v_p e^{-a h} + f phi/m,
+//   x = x_p + v_p phi + f (h - phi)/c.
+// Written with expm1 and a series so it stays exact as c -> 0 (alpha = 0, or
+// a node that lost every spring), where (h - phi)/c -> h^2/(2m).
+#include <cmath>
+
+#include "sim/world.h"
+
+namespace tofu {
+namespace {
+
+// g(y) = (y - 1 + e^{-y}) / y^2, so that (h - phi)/c = h^2 g(a h)/m.
+double drift_factor(double y) {
+  if (y < 0.1) {  // series: sum_k (-y)^k/(k+2)!, to below 1e-16 relative
+    double term = 0.5, sum = 0.5;
+    for (int k = 1; k <= 10; ++k) {
+      term *= -y / double(k + 2);
+      sum += term;
+    }
+    return sum;
+  }
+  return (y + std::expm1(-y)) / (y * y);
+}
+
+}  // namespace
+
+void compute_exponential_constants(tofu_world& w) {
+  const size_t n = w.masses.size();
+  const double h = w.substep;
+  ExponentialConstants& k = w.exponential;
+  k.decay.resize(n);
+  k.velocity_to_position.resize(n);
+  k.force_to_velocity.resize(n);
+  k.force_to_position.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double m = w.masses[i];
+    const double y = w.damping[i] / m * h;
+    const double phi = y > 0 ? -std::expm1(-y) / y * h : h;
+    k.decay[i] = std::exp(-y);
+    k.velocity_to_position[i] = phi;
+    k.force_to_velocity[i] = phi / m;
+    k.force_to_position[i] = h * h * drift_factor(y) / m;
+  }
+}
+
+void integrate_exponential(tofu_world& w) {
+  const size_t n = w.masses.size();
+  double* x = w.positions.data();
+  double* v = w.velocities.data();
+  const double* f = w.forces.data();
+  const ExponentialConstants& k = w.exponential;
+  const uint8_t* hold = w.hold.data();
+  for (size_t i = 0; i < n; ++i) {
+    if (hold[i] == kStuck) continue;  // carried by its body for the whole tick
+    const double decay = k.decay[i], vx = k.velocity_to_position[i];
+    const double fv = k.force_to_velocity[i], fx = k.force_to_position[i];
+    for (size_t d = 3 * i; d < 3 * i + 3; ++d) {
+      const double vp = v[d];
+      x[d] += vp * vx + f[d] * fx;
+      v[d] = vp * decay + f[d] * fv;
+    }
+  }
+}
+
+}  // namespace tofu

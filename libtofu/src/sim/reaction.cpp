@@ -1,0 +1,33 @@
+// Step 5: eq 6, F = sum of the spring forces on the nodes held by the tool:
+// the force the object exerts on the tool (a stick pressed down feels +Y);
+// eq 7, F_b = mean of the last force_filter_window values of F.
+#include "sim/world.h"
+
+namespace tofu {
+
+void update_reaction_force(tofu_world& w) {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  size_t touching = 0;
+  for (const Contact& c : w.contacts) {
+    if (c.body != kTool || c.hold == kFree) continue;
+    // The springs push the held node against the tool with f_i.
+    total += spring_force_at(w, c.node);
+    ++touching;
+  }
+  tofu_step_report& r = w.report;
+  for (int d = 0; d < 3; ++d) r.tool_force[d] = total[d];
+  r.contact_count = touching;
+
+  const uint32_t window = w.def.force_filter_window;
+  double* slot = &w.force_history[3 * size_t(w.force_history_head)];
+  for (int d = 0; d < 3; ++d) slot[d] = total[d];
+  w.force_history_head = (w.force_history_head + 1) % window;
+  if (w.force_history_count < window) ++w.force_history_count;
+  // Sum in slot order so the result does not depend on where the ring starts.
+  double mean[3] = {0, 0, 0};
+  for (uint32_t k = 0; k < w.force_history_count; ++k)
+    for (int d = 0; d < 3; ++d) mean[d] += w.force_history[3 * size_t(k) + d];
+  for (int d = 0; d < 3; ++d) r.tool_force_filtered[d] = mean[d] / w.force_history_count;
+}
+
+}  // namespace tofu

@@ -1,0 +1,87 @@
+// One fixed tick of tau (paper section 2.6; DESIGN.md "One tick"):
+//   1. the tool moves to its target pose            (tool_motion.cpp)
+//   2. nodes are held on the tool and the ground    (contact.cpp)
+//   3. s substeps of eq 5 + gravity, eqs 3-4        (spring_forces.cpp, integrate_exponential.cpp)
+//   4. over-stretched springs are cut, eq 8         (cutting.cpp)
+//   5. the reaction force on the tool, eqs 6-7      (reaction.cpp)
+// A tick that produces a non-finite value is rejected and rolled back.
+#include <cmath>
+
+#include "core/error.h"
+#include "sim/world.h"
+
+namespace tofu {
+namespace {
+
+void save(const tofu_world& w, Snapshot& s) {
+  s.positions = w.positions;  // same sizes every tick: no allocation after the first
+  s.velocities = w.velocities;
+  s.spring_alive = w.spring_alive;
+  s.contacts = w.contacts;
+  s.hold = w.hold;
+}
+
+void restore(tofu_world& w, const Snapshot& s, const Pose& tool_from) {
+  w.positions = s.positions;
+  w.velocities = s.velocities;
+  w.spring_alive = s.spring_alive;
+  w.contacts = s.contacts;
+  w.hold = s.hold;
+  w.tool.pose = tool_from;
+}
+
+// Index of the first non-finite state value, or -1.
+long first_non_finite(const std::vector<double>& a) {
+  double sum = 0;
+  for (double v : a) sum += v * 0.0;  // NaN iff some value is NaN or inf
+  if (std::isfinite(sum)) return -1;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (!std::isfinite(a[i])) return long(i);
+  return -1;
+}
+
+}  // namespace
+
+tofu_status tick(tofu_world& w) {
+  save(w, w.before_tick);
+  const tofu_step_report report_before = w.report;
+
+  Pose tool_from;
+  move_tool(w, &tool_from);
+  update_contacts(w, tool_from);
+
+  bool any_sliding = false;
+  for (const Contact& c : w.contacts) any_sliding |= c.hold == kSliding;
+  for (uint32_t k = 0; k < w.def.substeps; ++k) {
+    accumulate_forces(w);
+    integrate_exponential(w);
+    if (any_sliding) project_sliding_contacts(w);
+  }
+
+  size_t cut = 0;
+  if (w.def.features & TOFU_FEATURE_CUTTING) cut = cut_overstretched_springs(w);
+
+  const long bad_x = first_non_finite(w.positions), bad_v = first_non_finite(w.velocities);
+  if (bad_x >= 0 || bad_v >= 0) {
+    const long at = bad_x >= 0 ? bad_x : bad_v;
+    restore(w, w.before_tick, tool_from);
+    w.report = report_before;
+    return fail(TOFU_E_UNSTABLE, "tick %llu rejected and rolled back: node %ld's %s became non-finite "
+                "(time step %g s too large for this stiffness and mass?)",
+                (unsigned long long)(report_before.tick + 1), at / 3, bad_x >= 0 ? "position" : "velocity",
+                w.def.time_step);
+  }
+
+  tofu_step_report& r = w.report;
+  update_reaction_force(w);
+  r.ground_contact_count = 0;
+  for (const Contact& c : w.contacts) r.ground_contact_count += c.body == kGround && c.hold != kFree;
+  r.springs_cut_last_tick = cut;
+  r.springs_alive -= cut;
+  if (w.def.features & TOFU_FEATURE_ENERGY) update_energy(w);
+  r.tick += 1;
+  r.time = double(r.tick) * w.def.time_step;
+  return TOFU_OK;
+}
+
+}  // namespace tofu

@@ -1,0 +1,118 @@
+// The mutable state of one simulation (struct tofu_world) and the steps of
+// its tick, one file each: tool_motion, contact, spring_forces, integrate_*,
+// cutting, reaction, energy; tick.cpp runs them in order.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "mesh/mesh.h"
+#include "sim/pose.h"
+#include "sim/tool_shape.h"
+#include "tofu/tofu.h"
+
+namespace tofu {
+
+// What holds a node during a tick (step 2).
+enum NodeHold : uint8_t {
+  kFree = 0,     // integrated by eqs 3-4
+  kStuck = 1,    // carried with its body (static friction holds)
+  kSliding = 2,  // integrated in the body's tangent plane, then put back on it
+};
+
+enum ContactBody : uint8_t { kTool = 0, kGround = 1 };
+
+struct Contact {
+  uint32_t node;
+  ContactBody body;
+  NodeHold hold;
+  Eigen::Vector3d anchor;       // body-local point the node sits on
+  Eigen::Vector3d normal;       // body-local outward normal there
+  Eigen::Vector3d slide_force;  // added each substep while sliding: cancels
+                                // the normal push, applies dynamic friction
+};
+
+// The tool as the world sees it: its shape and its motion in this tick.
+struct Tool {
+  std::unique_ptr<ToolShape> shape;
+  bool placed = false;  // takes part in ticks once a pose has been set
+  Pose pose;            // where the tool is now (end of the last tick)
+  Pose target;          // where the next tick moves it
+};
+
+// Per-node constants of the exponential update for the substep h (eqs 3-4
+// in the form that stays exact as c -> 0): v' = v*decay + f*force_to_velocity,
+// x' = x + v*velocity_to_position + f*force_to_position.
+struct ExponentialConstants {
+  std::vector<double> decay;                 // exp(-a h), a = c/m
+  std::vector<double> velocity_to_position;  // phi = -expm1(-a h)/a  (-> h)
+  std::vector<double> force_to_velocity;     // phi/m
+  std::vector<double> force_to_position;     // (h - phi)/c            (-> h^2/2m)
+};
+
+// Everything a failed tick must put back.
+struct Snapshot {
+  std::vector<double> positions, velocities;
+  std::vector<uint8_t> spring_alive;
+  std::vector<Contact> contacts;
+  std::vector<uint8_t> hold;
+};
+
+}  // namespace tofu
+
+struct tofu_world {
+  const tofu_mesh* mesh = nullptr;
+  tofu_world_def def{};
+  double substep = 0;  // h = tau / substeps
+
+  // State, in place for the world's life (the ABI hands out these pointers).
+  std::vector<double> positions;     // 3n
+  std::vector<double> velocities;    // 3n
+  std::vector<uint8_t> spring_alive; // s
+  // Per node.
+  std::vector<double> masses;        // m_i
+  std::vector<double> damping;       // c_i, eq 2
+  std::vector<uint8_t> hold;         // tofu::NodeHold
+  std::vector<double> forces;        // 3n scratch: eq 5 + gravity
+  tofu::ExponentialConstants exponential;
+  // Per spring: the cut threshold (l_p l0)^2, only with TOFU_FEATURE_CUTTING.
+  std::vector<double> cut_length_squared;
+
+  tofu::Tool tool;
+  std::vector<tofu::Contact> contacts;
+
+  // Eq 7: the last force_filter_window values of eq 6.
+  std::vector<double> force_history;  // 3 * window, ring
+  uint32_t force_history_count = 0;
+  uint32_t force_history_head = 0;
+
+  tofu_step_report report{};
+  tofu::Snapshot before_tick;  // for the rollback of a rejected tick
+};
+
+namespace tofu {
+
+// tick.cpp: one tick, steps 1-5.
+tofu_status tick(tofu_world& w);
+
+// tool_motion.cpp (step 1): the tool's pose moves to its target.
+void move_tool(tofu_world& w, Pose* from);
+// contact.cpp (step 2): hold nodes on the tool and on the ground.
+void update_contacts(tofu_world& w, const Pose& tool_from);
+void project_sliding_contacts(tofu_world& w);
+// spring_forces.cpp (eq 5 + gravity, the sliding contacts' extra force).
+void accumulate_forces(tofu_world& w);
+// Sum of eq 5 at one node (for contact decisions and eq 6).
+Eigen::Vector3d spring_force_at(const tofu_world& w, uint32_t node);
+// integrate_exponential.cpp (step 3).
+void compute_exponential_constants(tofu_world& w);
+void integrate_exponential(tofu_world& w);
+// cutting.cpp (step 4, eq 8): returns the number of springs cut.
+size_t cut_overstretched_springs(tofu_world& w);
+// reaction.cpp (step 5, eqs 6-7).
+void update_reaction_force(tofu_world& w);
+// energy.cpp.
+void update_energy(tofu_world& w);
+
+}  // namespace tofu

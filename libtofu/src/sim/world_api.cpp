@@ -1,0 +1,227 @@
+// The world's C entry points: defaults, validation, creation, state access.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+#include "sim/world.h"
+
+namespace {
+
+bool finite_positive(double v) { return std::isfinite(v) && v > 0; }
+
+// Checks every field; the message names it ("material.spring_k must be > 0, got -1").
+tofu_status validate(const tofu_world_def& d) {
+  using tofu::fail;
+  const tofu_material& m = d.material;
+  if (!finite_positive(m.total_mass)) return fail(TOFU_E_INVALID_ARGUMENT, "material.total_mass must be > 0 kg, got %g", m.total_mass);
+  if (!finite_positive(m.spring_k)) return fail(TOFU_E_INVALID_ARGUMENT, "material.spring_k must be > 0 N/m, got %g", m.spring_k);
+  if (!(std::isfinite(m.damping_alpha) && m.damping_alpha >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.damping_alpha must be >= 0, got %g", m.damping_alpha);
+  if (!(std::isfinite(m.stretch_limit) && m.stretch_limit > 1)) return fail(TOFU_E_INVALID_ARGUMENT, "material.stretch_limit must be > 1, got %g", m.stretch_limit);
+  if (!(std::isfinite(m.friction_static) && m.friction_static >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_static must be >= 0, got %g", m.friction_static);
+  if (!(std::isfinite(m.friction_dynamic) && m.friction_dynamic >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic must be >= 0, got %g", m.friction_dynamic);
+  if (m.friction_dynamic > m.friction_static) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic (%g) must not exceed material.friction_static (%g)", m.friction_dynamic, m.friction_static);
+  if (!(finite_positive(d.time_step) && d.time_step <= 1.0)) return fail(TOFU_E_INVALID_ARGUMENT, "time_step must be in (0, 1] s, got %g", d.time_step);
+  if (d.substeps < 1 || d.substeps > 100000) return fail(TOFU_E_INVALID_ARGUMENT, "substeps must be in [1, 100000], got %u", d.substeps);
+  if (d.integrator != TOFU_INTEGRATOR_EXPONENTIAL) return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not a tofu_integrator", int(d.integrator));
+  if (!tofu::finite3(d.gravity)) return fail(TOFU_E_INVALID_ARGUMENT, "gravity must be finite, got (%g, %g, %g)", d.gravity[0], d.gravity[1], d.gravity[2]);
+  if (!std::isfinite(d.ground_height)) return fail(TOFU_E_INVALID_ARGUMENT, "ground_height must be finite, got %g", d.ground_height);
+  if (d.force_filter_window < 1 || d.force_filter_window > 10000) return fail(TOFU_E_INVALID_ARGUMENT, "force_filter_window must be in [1, 10000] ticks, got %u", d.force_filter_window);
+  if (d.features & ~uint32_t(TOFU_FEATURE_ALL)) return fail(TOFU_E_INVALID_ARGUMENT, "features has unknown bits 0x%x", d.features & ~uint32_t(TOFU_FEATURE_ALL));
+  return TOFU_OK;
+}
+
+// Eq 2: c_i = 2 alpha sqrt(k_max,i m_i); every spring has the same k, so
+// k_max,i = k for a node with a spring.
+void compute_masses_and_damping(tofu_world& w) {
+  const tofu_mesh& mesh = *w.mesh;
+  const size_t n = mesh.node_count();
+  const tofu_material& mat = w.def.material;
+  for (size_t i = 0; i < n; ++i) {
+    w.masses[i] = mat.total_mass * mesh.mass_fraction[i];
+    const bool has_spring = mesh.node_spring_offset[i + 1] > mesh.node_spring_offset[i];
+    const double k_max = has_spring ? mat.spring_k : 0.0;
+    w.damping[i] = 2.0 * mat.damping_alpha * std::sqrt(k_max * w.masses[i]);
+  }
+}
+
+}  // namespace
+
+extern "C" tofu_world_def tofu_world_def_default(void) {
+  tofu_world_def d{};
+  d.struct_size = sizeof d;
+  d.material.total_mass = 0.030;   // Table 1 and section 3.2
+  d.material.spring_k = 30.0;
+  d.material.damping_alpha = 30.0;
+  d.material.stretch_limit = 1.3;
+  d.material.friction_static = 3.0;
+  d.material.friction_dynamic = 1.5;
+  d.time_step = 0.001;
+  d.substeps = 1;
+  d.integrator = TOFU_INTEGRATOR_EXPONENTIAL;
+  d.gravity[0] = 0.0;
+  d.gravity[1] = -9.81;
+  d.gravity[2] = 0.0;
+  d.ground_height = 0.0;
+  d.force_filter_window = 5;
+  d.features = TOFU_FEATURE_ALL;
+  return d;
+}
+
+extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world_def* def,
+                                         tofu_world** out) {
+  using tofu::fail;
+  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  if (!mesh) return fail(TOFU_E_INVALID_ARGUMENT, "mesh is NULL");
+  if (!def) return fail(TOFU_E_INVALID_ARGUMENT, "def is NULL: start from tofu_world_def_default()");
+  if (def->struct_size < sizeof(tofu_world_def))
+    return fail(TOFU_E_INVALID_ARGUMENT, "def.struct_size %u is smaller than %zu: start from tofu_world_def_default()",
+                def->struct_size, sizeof(tofu_world_def));
+  if (tofu_status s = validate(*def); s != TOFU_OK) return s;
+  TOFU_GUARD_BEGIN
+  auto w = std::make_unique<tofu_world>();
+  w->mesh = mesh;
+  w->def = *def;
+  w->def.struct_size = sizeof(tofu_world_def);
+  w->substep = def->time_step / def->substeps;
+  const size_t n = mesh->node_count(), s = mesh->spring_count();
+  w->positions = mesh->rest_positions;
+  w->velocities.assign(3 * n, 0.0);
+  w->spring_alive.assign(s, 1);
+  w->masses.resize(n);
+  w->damping.resize(n);
+  w->hold.assign(n, tofu::kFree);
+  w->forces.assign(3 * n, 0.0);
+  compute_masses_and_damping(*w);
+  tofu::compute_exponential_constants(*w);
+  if (def->features & TOFU_FEATURE_CUTTING) {
+    const double lp = def->material.stretch_limit;
+    w->cut_length_squared.resize(s);
+    for (size_t k = 0; k < s; ++k) {
+      const double limit = lp * mesh->rest_lengths[k];
+      w->cut_length_squared[k] = limit * limit;
+    }
+  }
+  w->force_history.assign(3 * size_t(def->force_filter_window), 0.0);
+  w->contacts.reserve(std::min<size_t>(n, 4096));
+  w->report.struct_size = sizeof(tofu_step_report);
+  w->report.springs_alive = s;
+  if (def->features & TOFU_FEATURE_ENERGY) tofu::update_energy(*w);
+  *out = w.release();
+  return TOFU_OK;
+  TOFU_GUARD_END
+}
+
+extern "C" void tofu_world_destroy(tofu_world* world) { delete world; }
+
+extern "C" tofu_status tofu_world_set_tool(tofu_world* w, const tofu_tool_def* def) {
+  if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  TOFU_GUARD_BEGIN
+  std::unique_ptr<tofu::ToolShape> shape;
+  if (def) {
+    if (tofu_status s = tofu::make_tool_shape(def, &shape); s != TOFU_OK) return s;
+  }
+  // Release the old tool's contacts; ground contacts stay.
+  auto& c = w->contacts;
+  for (const auto& contact : c)
+    if (contact.body == tofu::kTool) w->hold[contact.node] = tofu::kFree;
+  c.erase(std::remove_if(c.begin(), c.end(), [](const tofu::Contact& k) { return k.body == tofu::kTool; }), c.end());
+  w->tool = tofu::Tool{};
+  w->tool.shape = std::move(shape);
+  return TOFU_OK;
+  TOFU_GUARD_END
+}
+
+extern "C" tofu_status tofu_world_set_tool_pose(tofu_world* w, const double position[3],
+                                                const double orientation[4]) {
+  using tofu::fail;
+  if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  if (!position) return fail(TOFU_E_INVALID_ARGUMENT, "position is NULL");
+  if (!w->tool.shape) return fail(TOFU_E_STATE, "the world has no tool: call tofu_world_set_tool first");
+  if (!tofu::finite3(position)) return fail(TOFU_E_INVALID_ARGUMENT, "position must be finite, got (%g, %g, %g)", position[0], position[1], position[2]);
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  if (orientation) {
+    q = Eigen::Quaterniond(orientation[0], orientation[1], orientation[2], orientation[3]);
+    const double norm = q.norm();
+    if (!std::isfinite(norm) || norm < 1e-6)
+      return fail(TOFU_E_INVALID_ARGUMENT, "orientation must be a finite, non-zero quaternion (w,x,y,z), got (%g, %g, %g, %g)",
+                  orientation[0], orientation[1], orientation[2], orientation[3]);
+    q.normalize();
+  }
+  w->tool.target.position = Eigen::Vector3d(position[0], position[1], position[2]);
+  w->tool.target.orientation = q;
+  if (!w->tool.placed) {  // the first pose places the tool without a sweep
+    w->tool.pose = w->tool.target;
+    w->tool.placed = true;
+  }
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_world_get_tool_pose(const tofu_world* w, double position[3],
+                                                double orientation[4]) {
+  if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  if (!w->tool.shape) return tofu::fail(TOFU_E_STATE, "the world has no tool");
+  const tofu::Pose& p = w->tool.pose;
+  if (position)
+    for (int k = 0; k < 3; ++k) position[k] = p.position[k];
+  if (orientation) {
+    orientation[0] = p.orientation.w();
+    orientation[1] = p.orientation.x();
+    orientation[2] = p.orientation.y();
+    orientation[3] = p.orientation.z();
+  }
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_world_step(tofu_world* w, uint32_t ticks) {
+  if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  TOFU_GUARD_BEGIN
+  for (uint32_t t = 0; t < ticks; ++t) {
+    if (tofu_status s = tofu::tick(*w); s != TOFU_OK) return s;
+  }
+  return TOFU_OK;
+  TOFU_GUARD_END
+}
+
+extern "C" tofu_status tofu_world_get_report(const tofu_world* w, tofu_step_report* out) {
+  if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  if (!out) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  *out = w->report;
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_world_get_def(const tofu_world* w, tofu_world_def* out) {
+  if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  if (!out) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  *out = w->def;
+  return TOFU_OK;
+}
+
+extern "C" const tofu_mesh* tofu_world_mesh(const tofu_world* w) { return w ? w->mesh : nullptr; }
+extern "C" size_t tofu_world_node_count(const tofu_world* w) { return w ? w->masses.size() : 0; }
+extern "C" const double* tofu_world_positions(const tofu_world* w) { return w ? w->positions.data() : nullptr; }
+extern "C" const double* tofu_world_velocities(const tofu_world* w) { return w ? w->velocities.data() : nullptr; }
+extern "C" const double* tofu_world_masses(const tofu_world* w) { return w ? w->masses.data() : nullptr; }
+extern "C" const double* tofu_world_damping(const tofu_world* w) { return w ? w->damping.data() : nullptr; }
+extern "C" const uint8_t* tofu_world_spring_alive(const tofu_world* w) { return w ? w->spring_alive.data() : nullptr; }
+
+extern "C" tofu_status tofu_world_set_state(tofu_world* w, const double* positions,
+                                            const double* velocities) {
+  using tofu::fail;
+  if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  const size_t n3 = w->positions.size();
+  // Check everything before changing anything.
+  for (const double* a : {positions, velocities}) {
+    if (!a) continue;
+    for (size_t i = 0; i < n3; ++i)
+      if (!std::isfinite(a[i]))
+        return fail(TOFU_E_INVALID_ARGUMENT, "%s[%zu] (node %zu) is not finite",
+                    a == positions ? "positions" : "velocities", i, i / 3);
+  }
+  if (positions) std::memmove(w->positions.data(), positions, n3 * sizeof(double));
+  if (velocities) std::memmove(w->velocities.data(), velocities, n3 * sizeof(double));
+  for (const auto& c : w->contacts) w->hold[c.node] = tofu::kFree;
+  w->contacts.clear();
+  if (w->def.features & TOFU_FEATURE_ENERGY) tofu::update_energy(*w);
+  return TOFU_OK;
+}

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages libtofu needs, only those missing.
+# Called by `make deps` (and so by `make demo` and `make test`).
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config     # the build
+  libeigen3-dev                 # linear algebra inside the library
+  libccd-dev                    # convex-hull tools
+  nlohmann-json3-dev            # device configs and scene files
+  libgtest-dev                  # C++ tests
+  libbenchmark-dev              # bench/
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.20)
+project(tofu_consumer C)
+find_package(tofu REQUIRED)
+add_executable(consumer consumer.c)
+target_link_libraries(consumer PRIVATE tofu::tofu)

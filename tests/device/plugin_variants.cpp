@@ -1,0 +1,127 @@
+// Small plugins for the loader and safety tests, one source built several
+// ways (TEST_PLUGIN_VARIANT):
+//   echo     - valid; read_state reports the last force received as the
+//              position (1 m per N), so a test sees what the host sent;
+//              "nan_pose_after": n makes every read after the n-th NaN
+//   nosymbol - exports no entry point
+//   badabi   - ABI major 2
+//   small    - a table shorter than ABI 1.0's
+//   large    - a newer minor with extra fields appended (must be accepted)
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tofu/tofu_plugin.h"
+
+#define VARIANT_ECHO 1
+#define VARIANT_NOSYMBOL 2
+#define VARIANT_BADABI 3
+#define VARIANT_SMALL 4
+#define VARIANT_LARGE 5
+
+namespace {
+
+struct Echo {
+  double max_force = 3.3;
+  long nan_pose_after = -1;
+  long reads = 0;
+  double force[3] = {0, 0, 0};
+  std::string error;
+};
+
+tofu_status echo_create(const char* config, void** instance, char* error, size_t size) {
+  try {
+    nlohmann::json j = nlohmann::json::parse(config);
+    auto* e = new Echo();
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it.key() == "max_force") e->max_force = it.value().get<double>();
+      else if (it.key() == "nan_pose_after") e->nan_pose_after = it.value().get<long>();
+      else {
+        std::snprintf(error, size, "unknown config key '%s'", it.key().c_str());
+        delete e;
+        return TOFU_E_PARSE;
+      }
+    }
+    *instance = e;
+    return TOFU_OK;
+  } catch (const std::exception& ex) {
+    std::snprintf(error, size, "%s", ex.what());
+    return TOFU_E_PARSE;
+  }
+}
+
+void echo_destroy(void* p) { delete static_cast<Echo*>(p); }
+tofu_status echo_start(void*) { return TOFU_OK; }
+tofu_status echo_stop(void*) { return TOFU_OK; }
+
+tofu_status echo_read(void* p, tofu_device_state* out) {
+  Echo* e = static_cast<Echo*>(p);
+  ++e->reads;
+  for (int i = 0; i < 3; ++i) out->position[i] = e->force[i];
+  if (e->nan_pose_after >= 0 && e->reads > e->nan_pose_after)
+    out->position[1] = std::numeric_limits<double>::quiet_NaN();
+  out->orientation[0] = 1;
+  out->timestamp = static_cast<double>(e->reads) * 1e-3;
+  return TOFU_OK;
+}
+
+tofu_status echo_write(void* p, const double f[3]) {
+  std::memcpy(static_cast<Echo*>(p)->force, f, sizeof(double) * 3);
+  return TOFU_OK;
+}
+
+tofu_status echo_info(void* p, tofu_device_info* out) {
+  out->max_force = static_cast<Echo*>(p)->max_force;
+  out->nominal_rate = 1000;
+  return TOFU_OK;
+}
+
+const char* echo_error(void* p) { return static_cast<Echo*>(p)->error.c_str(); }
+
+#if TEST_PLUGIN_VARIANT == VARIANT_LARGE
+// What a future ABI 1.1 plugin might look like: the 1.0 table, then more.
+struct LargerTable {
+  tofu_device_plugin base;
+  tofu_status (*future_callback)(void*);
+  double future_field;
+};
+const LargerTable kTable = {
+    {TOFU_PLUGIN_ABI_VERSION + 1, sizeof(LargerTable), "large", "test: a newer, larger table",
+     echo_create, echo_destroy, echo_start, echo_stop, echo_read, echo_write, echo_info, echo_error},
+    nullptr,
+    42.0};
+const tofu_device_plugin* table() { return &kTable.base; }
+#else
+tofu_device_plugin make_table() {
+  tofu_device_plugin t = {TOFU_PLUGIN_ABI_VERSION, sizeof(tofu_device_plugin), "echo",
+                          "test: echoes the force it gets as its position",
+                          echo_create, echo_destroy, echo_start, echo_stop, echo_read,
+                          echo_write, echo_info, echo_error};
+#if TEST_PLUGIN_VARIANT == VARIANT_BADABI
+  t.abi_version = (2u << 16) | 0u;
+  t.name = "badabi";
+#elif TEST_PLUGIN_VARIANT == VARIANT_SMALL
+  t.struct_size = static_cast<uint32_t>(offsetof(tofu_device_plugin, get_info));
+  t.name = "small";
+#endif
+  return t;
+}
+const tofu_device_plugin kTable = make_table();
+const tofu_device_plugin* table() { return &kTable; }
+#endif
+
+}  // namespace
+
+#if TEST_PLUGIN_VARIANT == VARIANT_NOSYMBOL
+extern "C" TOFU_PLUGIN_EXPORT const tofu_device_plugin* tofu_device_plugin_entry_misspelt(void) {
+  return table();
+}
+#else
+extern "C" TOFU_PLUGIN_EXPORT const tofu_device_plugin* tofu_device_plugin_entry(void) {
+  return table();
+}
+#endif

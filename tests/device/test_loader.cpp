@@ -1,0 +1,169 @@
+// Finding and loading plugins: every failure is a clear status and sentence.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <climits>
+#include <string>
+
+#include "device_test_helpers.h"
+
+using device_test::contains;
+
+namespace {
+
+class Loader : public ::testing::Test {
+ protected:
+  void SetUp() override { device_test::ensure_plugin_path(); }
+  void TearDown() override { tofu_device_close(dev_); }
+  tofu_device* dev_ = nullptr;
+};
+
+TEST_F(Loader, OpensAPluginByName) {
+  ASSERT_EQ(tofu_device_open("echo", nullptr, &dev_), TOFU_OK) << tofu_last_error();
+  EXPECT_STREQ(tofu_device_name(dev_), "echo");
+  tofu_device_info info{};
+  ASSERT_EQ(tofu_device_get_info(dev_, &info), TOFU_OK);
+  EXPECT_DOUBLE_EQ(info.max_force, 3.3);
+}
+
+TEST_F(Loader, OpensAPluginByPath) {
+  ASSERT_EQ(tofu_device_open(device_test::echo_plugin_file().c_str(), "{}", &dev_), TOFU_OK)
+      << tofu_last_error();
+}
+
+TEST_F(Loader, MissingNameIsAPluginErrorNamingTheFile) {
+  EXPECT_EQ(tofu_device_open("no_such_device", nullptr, &dev_), TOFU_E_PLUGIN);
+  EXPECT_TRUE(contains(tofu_last_error(), "libtofu_device_no_such_device.so")) << tofu_last_error();
+  EXPECT_EQ(dev_, nullptr);
+}
+
+TEST_F(Loader, MissingPathIsAPluginError) {
+  EXPECT_EQ(tofu_device_open("/nonexistent/libtofu_device_x.so", nullptr, &dev_), TOFU_E_PLUGIN);
+  EXPECT_TRUE(contains(tofu_last_error(), "/nonexistent/libtofu_device_x.so")) << tofu_last_error();
+}
+
+TEST_F(Loader, NotALibraryGivesDlerrorsText) {
+  std::string dir = device_test::scratch_dir("notalib");
+  std::string file = dir + "/libtofu_device_junk.so";
+  FILE* f = fopen(file.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  fputs("this is not an ELF file\n", f);
+  fclose(f);
+  EXPECT_EQ(tofu_device_open(file.c_str(), nullptr, &dev_), TOFU_E_PLUGIN);
+  EXPECT_TRUE(contains(tofu_last_error(), "cannot load device plugin")) << tofu_last_error();
+  EXPECT_TRUE(contains(tofu_last_error(), "libtofu_device_junk.so")) << tofu_last_error();
+}
+
+TEST_F(Loader, MissingEntrySymbol) {
+  EXPECT_EQ(tofu_device_open("nosymbol", nullptr, &dev_), TOFU_E_PLUGIN);
+  EXPECT_TRUE(contains(tofu_last_error(), "tofu_device_plugin_entry")) << tofu_last_error();
+}
+
+TEST_F(Loader, WrongAbiMajor) {
+  EXPECT_EQ(tofu_device_open("badabi", nullptr, &dev_), TOFU_E_PLUGIN);
+  EXPECT_TRUE(contains(tofu_last_error(), "ABI 2.0")) << tofu_last_error();
+}
+
+TEST_F(Loader, TableTooSmall) {
+  EXPECT_EQ(tofu_device_open("small", nullptr, &dev_), TOFU_E_PLUGIN);
+  EXPECT_TRUE(contains(tofu_last_error(), "smaller")) << tofu_last_error();
+}
+
+TEST_F(Loader, NewerLargerTableIsAccepted) {
+  ASSERT_EQ(tofu_device_open("large", nullptr, &dev_), TOFU_OK) << tofu_last_error();
+  ASSERT_EQ(tofu_device_start(dev_), TOFU_OK);
+  const double f[3] = {0.5, 0, 0};
+  EXPECT_EQ(tofu_device_write_force(dev_, f), TOFU_OK);
+  tofu_device_state s{};
+  s.struct_size = sizeof s;
+  ASSERT_EQ(tofu_device_read_state(dev_, &s), TOFU_OK) << tofu_last_error();
+  EXPECT_DOUBLE_EQ(s.position[0], 0.5);
+}
+
+TEST_F(Loader, MalformedJsonIsAParseError) {
+  EXPECT_EQ(tofu_device_open("echo", "{\"max_force\": ", &dev_), TOFU_E_PARSE);
+  EXPECT_TRUE(contains(tofu_last_error(), "not valid JSON")) << tofu_last_error();
+  EXPECT_EQ(tofu_device_open("echo", "[1, 2]", &dev_), TOFU_E_PARSE);
+  EXPECT_TRUE(contains(tofu_last_error(), "object")) << tofu_last_error();
+}
+
+TEST_F(Loader, UnknownKeyIsAParseErrorNamingIt) {
+  EXPECT_EQ(tofu_device_open("echo", "{\"max_forse\": 2}", &dev_), TOFU_E_PARSE);
+  EXPECT_TRUE(contains(tofu_last_error(), "max_forse")) << tofu_last_error();
+  EXPECT_EQ(tofu_device_open("simulated", "{\"mode\": \"script\", \"pres\": {}}", &dev_),
+            TOFU_E_PARSE);
+  EXPECT_TRUE(contains(tofu_last_error(), "'pres'")) << tofu_last_error();
+}
+
+TEST_F(Loader, FileWritableByOthersIsRefused) {
+  std::string dir = device_test::scratch_dir("writable");
+  std::string file = dir + "/libtofu_device_echo.so";
+  ASSERT_TRUE(device_test::copy_file(device_test::echo_plugin_file(), file, 0777));
+  EXPECT_EQ(tofu_device_open(file.c_str(), nullptr, &dev_), TOFU_E_PLUGIN);
+  EXPECT_TRUE(contains(tofu_last_error(), "writable by group or others")) << tofu_last_error();
+  ASSERT_EQ(chmod(file.c_str(), 0775), 0);  // group-writable: refused too
+  EXPECT_EQ(tofu_device_open(file.c_str(), nullptr, &dev_), TOFU_E_PLUGIN);
+  ASSERT_EQ(chmod(file.c_str(), 0755), 0);
+  EXPECT_EQ(tofu_device_open(file.c_str(), nullptr, &dev_), TOFU_OK) << tofu_last_error();
+}
+
+TEST_F(Loader, CurrentDirectoryIsNeverSearched) {
+  std::string dir = device_test::scratch_dir("cwd");
+  ASSERT_TRUE(device_test::copy_file(device_test::echo_plugin_file(),
+                                     dir + "/libtofu_device_planted.so", 0755));
+  char old_cwd[PATH_MAX];
+  ASSERT_NE(getcwd(old_cwd, sizeof old_cwd), nullptr);
+  ASSERT_EQ(chdir(dir.c_str()), 0);
+  // Empty, "." and relative entries all mean the current directory.
+  const std::string path = std::string("::.:plugins:") + TOFU_TEST_PLUGIN_PATH + ":";
+  tofu_status s;
+  {
+    device_test::ScopedEnv env("TOFU_PLUGIN_PATH", path.c_str());
+    s = tofu_device_open("planted", nullptr, &dev_);
+  }
+  ASSERT_EQ(chdir(old_cwd), 0);
+  EXPECT_EQ(s, TOFU_E_PLUGIN);
+  EXPECT_EQ(dev_, nullptr);
+}
+
+TEST_F(Loader, PluginPathIsSearchedInOrder) {
+  std::string dir = device_test::scratch_dir("order");
+  ASSERT_TRUE(device_test::copy_file(device_test::echo_plugin_file(),
+                                     dir + "/libtofu_device_only_here.so", 0755));
+  const std::string path = dir + ":" + TOFU_TEST_PLUGIN_PATH;
+  device_test::ScopedEnv env("TOFU_PLUGIN_PATH", path.c_str());
+  EXPECT_EQ(tofu_device_open("only_here", nullptr, &dev_), TOFU_OK) << tofu_last_error();
+}
+
+TEST_F(Loader, ListFindsLoadablePluginsWithDescriptions) {
+  size_t count = 0;
+  ASSERT_EQ(tofu_device_list(nullptr, 0, &count), TOFU_OK);
+  ASSERT_GE(count, 4u);
+  std::vector<tofu_device_plugin_desc> list(count);
+  size_t again = 0;
+  ASSERT_EQ(tofu_device_list(list.data(), list.size(), &again), TOFU_OK);
+  ASSERT_EQ(again, count);
+  auto find = [&](const char* name) -> const tofu_device_plugin_desc* {
+    for (const auto& d : list)
+      if (std::string(d.name) == name) return &d;
+    return nullptr;
+  };
+  ASSERT_NE(find("simulated"), nullptr);
+  EXPECT_GT(std::string(find("simulated")->description).size(), 10u);
+  EXPECT_NE(find("phantom"), nullptr);
+  EXPECT_NE(find("echo"), nullptr);
+  EXPECT_NE(find("large"), nullptr);
+  EXPECT_EQ(find("nosymbol"), nullptr);
+  EXPECT_EQ(find("badabi"), nullptr);
+  EXPECT_EQ(find("small"), nullptr);
+}
+
+TEST_F(Loader, NullArgumentsAreRefusedAndDestroyIsNullSafe) {
+  EXPECT_EQ(tofu_device_open(nullptr, nullptr, &dev_), TOFU_E_INVALID_ARGUMENT);
+  EXPECT_EQ(tofu_device_open("echo", nullptr, nullptr), TOFU_E_INVALID_ARGUMENT);
+  tofu_device_close(nullptr);
+  tofu_runner_destroy(nullptr);
+  EXPECT_EQ(tofu_device_start(nullptr), TOFU_E_INVALID_ARGUMENT);
+}
+
+}  // namespace
