@@ -13,6 +13,20 @@
 
 namespace {
 
+// Under ThreadSanitizer a world tick takes milliseconds: the race checks
+// still run, the real-time figures are not asserted.
+#if defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 const char* kPress =
     R"({"mode": "script", "press": {"start": [0, 0.031, 0], "speed": 0.001, "depth": 0.031}})";
 
@@ -104,10 +118,17 @@ TEST_F(Runner, HoldsOneKilohertzOnTheCubePressWithWholeSnapshots) {
   RecordProperty("achieved_rate_hz", std::to_string(s.achieved_rate));
   RecordProperty("jitter_p99_us", std::to_string(s.jitter_p99_us));
   EXPECT_EQ(s.running, 1);
-  EXPECT_GT(s.achieved_rate, 900.0);
   EXPECT_LT(s.achieved_rate, 1010.0);  // absolute deadlines: never faster
-  EXPECT_LT(s.jitter_p99_us, 1000.0);
-  EXPECT_GT(s.ticks, 1800u);
+  if (!kSanitized) {  // generous limits for a shared 2-core CI machine
+    EXPECT_GT(s.achieved_rate, 900.0);
+    EXPECT_LT(s.jitter_p99_us, 1000.0);
+    EXPECT_GT(s.ticks, 1800u);
+  }
+  // Overruns skip deadlines, never burst: ticks plus skipped deadlines fill
+  // the time the run spanned, one per period (within the wake-up jitter and
+  // the skip after the last tick).
+  const double spanned = static_cast<double>(s.ticks - 1) * 1000.0 / s.achieved_rate;
+  EXPECT_NEAR(static_cast<double>(s.ticks - 1 + s.missed_periods), spanned, 8.0);
   EXPECT_EQ(s.device_errors, 0u);
   EXPECT_EQ(s.world_errors, 0u);
   EXPECT_GT(taken.load(), 100);
@@ -131,8 +152,9 @@ TEST_F(Runner, StartStopStart) {
   sleep_ms(150);
   ASSERT_EQ(tofu_runner_stop(runner_), TOFU_OK);
   EXPECT_EQ(tofu_runner_stop(runner_), TOFU_OK);  // again: fine
+  const uint64_t min_ticks = kSanitized ? 10 : 100;
   const uint64_t first = stats().ticks;
-  EXPECT_GT(first, 50u);
+  EXPECT_GT(first, min_ticks);
   tofu_step_report r1{};
   r1.struct_size = sizeof r1;
   ASSERT_EQ(tofu_world_get_report(world_, &r1), TOFU_OK);
@@ -145,7 +167,7 @@ TEST_F(Runner, StartStopStart) {
   sleep_ms(150);
   ASSERT_EQ(tofu_runner_stop(runner_), TOFU_OK);
   const uint64_t second = stats().ticks;  // stats restart with each start
-  EXPECT_GT(second, 50u);
+  EXPECT_GT(second, min_ticks);
   tofu_step_report r2{};
   r2.struct_size = sizeof r2;
   ASSERT_EQ(tofu_world_get_report(world_, &r2), TOFU_OK);

@@ -239,6 +239,9 @@ TOFU_API const double* tofu_world_velocities(const tofu_world* world);  /* 3*nod
 TOFU_API const double* tofu_world_masses(const tofu_world* world);      /* m_i          */
 TOFU_API const double* tofu_world_damping(const tofu_world* world);     /* c_i, eq 2    */
 TOFU_API const uint8_t* tofu_world_spring_alive(const tofu_world* world); /* 0 = cut   */
+/* Bytes of heap memory the world holds (not counting its mesh): what a
+   scene pays for the parts it uses. */
+TOFU_API size_t tofu_world_memory_bytes(const tofu_world* world);
 /* Overwrite positions and/or velocities (either may be NULL); every value
    must be finite. Contacts are released. */
 TOFU_API tofu_status tofu_world_set_state(tofu_world* world, const double* positions,

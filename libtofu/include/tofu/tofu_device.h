@@ -111,7 +111,10 @@ TOFU_API tofu_status tofu_device_list(tofu_device_plugin_desc* out, size_t capac
  *
  * While a runner runs, its world and device belong to the servo thread: the
  * host must not call them; it reads the state through tofu_runner_snapshot.
- * The world and the device must outlive the runner.
+ * The world and the device must outlive the runner. Create, start, stop and
+ * destroy a runner from one thread; snapshots and stats from any.
+ * A world whose tick takes longer than the period is served at a fraction
+ * of the rate (an overrun every tick), never faster than one tick a period.
  */
 typedef struct tofu_runner tofu_runner;
 

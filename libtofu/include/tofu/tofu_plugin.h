@@ -15,6 +15,8 @@
  * Versioning: abi_version is (major << 16) | minor. The host refuses a
  * different major; a newer minor may append callbacks at the end of the
  * table (struct_size grows) and the host ignores what it does not know.
+ * abi_version and struct_size stay the first two fields in every version,
+ * so any host can read them.
  *
  * Threads: the host calls create/destroy/start/stop/get_info from the thread
  * that owns the device, and read_state/write_force from one thread at a

@@ -103,7 +103,10 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
     }
   }
   w->force_history.assign(3 * size_t(def->force_filter_window), 0.0);
-  w->contacts.reserve(std::min<size_t>(n, 4096));
+  // Every node may be held at once: reserving that keeps the tick free of
+  // allocation (and the rollback copy the same size).
+  w->contacts.reserve(n);
+  w->before_tick.contacts.reserve(n);
   w->report.struct_size = sizeof(tofu_step_report);
   w->report.springs_alive = s;
   if (def->features & TOFU_FEATURE_ENERGY) tofu::update_energy(*w);
@@ -204,6 +207,25 @@ extern "C" const double* tofu_world_velocities(const tofu_world* w) { return w ?
 extern "C" const double* tofu_world_masses(const tofu_world* w) { return w ? w->masses.data() : nullptr; }
 extern "C" const double* tofu_world_damping(const tofu_world* w) { return w ? w->damping.data() : nullptr; }
 extern "C" const uint8_t* tofu_world_spring_alive(const tofu_world* w) { return w ? w->spring_alive.data() : nullptr; }
+
+namespace {
+template <class T>
+size_t bytes_of(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+extern "C" size_t tofu_world_memory_bytes(const tofu_world* w) {
+  if (!w) return 0;
+  const tofu::ExponentialConstants& k = w->exponential;
+  const tofu::Snapshot& b = w->before_tick;
+  return sizeof(tofu_world) + bytes_of(w->positions) + bytes_of(w->velocities) + bytes_of(w->spring_alive) +
+         bytes_of(w->masses) + bytes_of(w->damping) + bytes_of(w->hold) + bytes_of(w->forces) +
+         bytes_of(k.decay) + bytes_of(k.velocity_to_position) + bytes_of(k.force_to_velocity) +
+         bytes_of(k.force_to_position) + bytes_of(w->cut_length_squared) + bytes_of(w->contacts) +
+         bytes_of(w->force_history) + bytes_of(b.positions) + bytes_of(b.velocities) +
+         bytes_of(b.spring_alive) + bytes_of(b.contacts) + bytes_of(b.hold);
+}
 
 extern "C" tofu_status tofu_world_set_state(tofu_world* w, const double* positions,
                                             const double* velocities) {
