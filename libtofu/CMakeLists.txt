@@ -15,6 +15,8 @@ set_target_properties(tofu PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(tofu PRIVATE TOFU_BUILDING_LIBRARY)
+# sqrt without errno lets the hot loops vectorize; results are unchanged.
+target_compile_options(tofu PRIVATE -fno-math-errno)
 target_include_directories(tofu
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

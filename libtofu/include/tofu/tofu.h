@@ -247,6 +247,46 @@ TOFU_API size_t tofu_world_memory_bytes(const tofu_world* world);
 TOFU_API tofu_status tofu_world_set_state(tofu_world* world, const double* positions,
                                           const double* velocities);
 
+/* --------------------------------------------------------- visible surface */
+
+/* The visible surface of the object now (paper section 2.5, figure 6): per
+   tet, the pieces are the groups of its nodes still joined by uncut edges,
+   and a cut edge leaves on each side a stub of length l0/2 (at most half
+   its current length). Outer faces are the parts of tet faces on the mesh
+   boundary that a piece keeps; fracture faces are the walls a cut edge
+   opens inside its tets, drawn from both sides. Triangles wind
+   counter-clockwise seen from outside the material. The intact object is a
+   closed surface over the node vertices. */
+enum {
+  TOFU_SURFACE_OUTER = 0,    /* part of a tet face on the mesh boundary     */
+  TOFU_SURFACE_FRACTURE = 1  /* opened by cut springs                       */
+};
+
+typedef struct tofu_surface {
+  uint32_t struct_size;
+  /* 3*vertex_count doubles, m. The first node_count vertices are the node
+     positions (same order as tofu_world_positions), then the midpoint of
+     each spring, then its two stubs, then points made for this surface. */
+  const double* vertices;
+  size_t vertex_count;
+  const uint32_t* triangles;      /* 3*triangle_count vertex indices        */
+  const uint8_t* triangle_flags;  /* triangle_count: TOFU_SURFACE_*         */
+  const uint32_t* triangle_tets;  /* triangle_count: the tet it belongs to  */
+  size_t triangle_count;
+  size_t outer_triangle_count;
+  size_t fracture_triangle_count;
+} tofu_surface;
+
+/* Fills *out with pointers into buffers owned by the world, valid until the
+   next tofu_world_surface call, tick or destroy of this world. Only for a
+   world created with TOFU_FEATURE_RENDER_GEOMETRY (else TOFU_E_STATE). The
+   first call sizes the buffers for the worst case: later calls allocate
+   nothing. */
+TOFU_API tofu_status tofu_world_surface(tofu_world* world, tofu_surface* out);
+/* Number of fragments: connected groups of nodes over alive springs (a
+   node that lost every spring counts as one). Allocates a scratch array. */
+TOFU_API tofu_status tofu_world_fragment_count(const tofu_world* world, size_t* out);
+
 #ifdef __cplusplus
 }
 #endif

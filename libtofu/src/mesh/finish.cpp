@@ -65,10 +65,9 @@ void build_node_springs(tofu_mesh& mesh, size_t node_count) {
   for (uint32_t node : mesh.springs) ++mesh.node_spring_offset[node + 1];
   for (size_t n = 0; n < node_count; ++n) mesh.node_spring_offset[n + 1] += mesh.node_spring_offset[n];
   std::vector<uint32_t> cursor(mesh.node_spring_offset.begin(), mesh.node_spring_offset.end() - 1);
-  mesh.node_spring_index.resize(2 * spring_count);
-  for (size_t s = 0; s < spring_count; ++s)
-    for (int end = 0; end < 2; ++end)
-      mesh.node_spring_index[cursor[mesh.springs[2 * s + end]]++] = static_cast<uint32_t>(s);
+  mesh.node_spring_slot.resize(2 * spring_count);
+  for (size_t slot = 0; slot < 2 * spring_count; ++slot)
+    mesh.node_spring_slot[cursor[mesh.springs[slot]]++] = static_cast<uint32_t>(slot);
 }
 
 tofu_status compute_rest_lengths(tofu_mesh& mesh) {

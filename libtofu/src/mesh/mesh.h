@@ -14,10 +14,13 @@ struct tofu_mesh {
   std::vector<uint32_t> tet_springs;    // 6 * tet_count, edge order (01 02 03 12 13 23)
   std::vector<uint8_t> surface_flags;   // node_count, 1 = on a boundary face
   std::vector<double> mass_fraction;    // node_count, sums to 1: each node's share of the mass
-  // Springs incident to each node (CSR): node i owns
-  // node_spring_index[node_spring_offset[i] .. node_spring_offset[i+1]).
+  // The spring ends at each node (CSR): node i owns the slots
+  // node_spring_slot[node_spring_offset[i] .. node_spring_offset[i+1]), a
+  // slot being an index into `springs` (springs[slot] == i): the spring is
+  // slot / 2, its other end springs[slot ^ 1], and slot & 1 says whether i
+  // is the spring's second end.
   std::vector<uint32_t> node_spring_offset;
-  std::vector<uint32_t> node_spring_index;
+  std::vector<uint32_t> node_spring_slot;
   double volume = 0.0;                  // sum of tet volumes, m^3
 
   size_t node_count() const { return surface_flags.size(); }

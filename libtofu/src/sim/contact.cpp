@@ -78,7 +78,16 @@ void add_tool_contacts(tofu_world& w, const Pose& from) {
   // Along the motion only when the tool moved; a tool that only turned, or
   // stood still, pushes nodes out by the shortest way.
   const bool translated = (to.position - from.position).squaredNorm() > 0;
+  // Broad phase: the world-space box around the tool's local bounds.
+  const Eigen::Vector3d half = 0.5 * (shape.bounds_max - shape.bounds_min);
+  const Eigen::Vector3d centre = to.to_world(0.5 * (shape.bounds_max + shape.bounds_min));
+  const Eigen::Vector3d reach = to.orientation.toRotationMatrix().cwiseAbs() * half;
+  const Eigen::Vector3d lo = centre - reach, hi = centre + reach;
+  const double* px = w.positions.data();
   for (size_t i = 0; i < n; ++i) {
+    const double* xi = px + 3 * i;
+    if (xi[0] < lo.x() || xi[0] > hi.x() || xi[1] < lo.y() || xi[1] > hi.y() || xi[2] < lo.z() || xi[2] > hi.z())
+      continue;
     if (w.hold[i] != kFree) continue;
     const Eigen::Vector3d x = node_position(w, uint32_t(i));
     const Eigen::Vector3d q1 = to.to_local(x);

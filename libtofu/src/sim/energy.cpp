@@ -7,7 +7,7 @@
 
 namespace tofu {
 
-void update_energy(tofu_world& w) {
+void update_energy(tofu_world& w, double elastic) {
   const tofu_mesh& mesh = *w.mesh;
   const size_t n = w.masses.size(), s = mesh.spring_count();
   const double* x = w.positions.data();
@@ -20,6 +20,11 @@ void update_energy(tofu_world& w) {
     const double* xi = x + 3 * i;
     kinetic += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
     potential -= m * (g[0] * xi[0] + g[1] * xi[1] + g[2] * xi[2]);
+  }
+  if (elastic >= 0) {
+    w.report.kinetic_energy = kinetic;
+    w.report.potential_energy = potential + elastic;
+    return;
   }
   const double k = w.def.material.spring_k;
   for (size_t e = 0; e < s; ++e) {

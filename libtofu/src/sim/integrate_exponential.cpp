@@ -7,7 +7,7 @@
 // a node that lost every spring), where (h - phi)/c -> h^2/(2m).
 #include <cmath>
 
-#include "sim/world.h"
+#include "sim/spring_forces.h"
 
 namespace tofu {
 namespace {
@@ -46,21 +46,37 @@ void compute_exponential_constants(tofu_world& w) {
   }
 }
 
+// Compiled for AVX2 and for baseline x86-64, picked at load time: the
+// per-node sum of spring rows (node_force) is one 4-wide add per spring end.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void integrate_exponential(tofu_world& w) {
   const size_t n = w.masses.size();
   double* x = w.positions.data();
   double* v = w.velocities.data();
-  const double* f = w.forces.data();
   const ExponentialConstants& k = w.exponential;
   const uint8_t* hold = w.hold.data();
   for (size_t i = 0; i < n; ++i) {
     if (hold[i] == kStuck) continue;  // carried by its body for the whole tick
+    double f[3];
+    node_force(w, i, f);
     const double decay = k.decay[i], vx = k.velocity_to_position[i];
     const double fv = k.force_to_velocity[i], fx = k.force_to_position[i];
-    for (size_t d = 3 * i; d < 3 * i + 3; ++d) {
-      const double vp = v[d];
-      x[d] += vp * vx + f[d] * fx;
-      v[d] = vp * decay + f[d] * fv;
+    for (int d = 0; d < 3; ++d) {
+      const double vp = v[3 * i + d];
+      x[3 * i + d] += vp * vx + f[d] * fx;
+      v[3 * i + d] = vp * decay + f[d] * fv;
+    }
+  }
+  // A sliding node also feels its contact's force; the update is linear in
+  // f, so adding that force's share afterwards is the same update.
+  for (const Contact& c : w.contacts) {
+    if (c.hold != kSliding) continue;
+    const size_t i = c.node;
+    for (int d = 0; d < 3; ++d) {
+      x[3 * i + d] += c.slide_force[d] * k.force_to_position[i];
+      v[3 * i + d] += c.slide_force[d] * k.force_to_velocity[i];
     }
   }
 }

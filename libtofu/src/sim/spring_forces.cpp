@@ -1,41 +1,96 @@
-// Eq 5: f_i = -sum_j k (x_i - x_j)/|x_i - x_j| (|x_i - x_j| - l0_ij), plus
-// gravity m_i g, plus the extra force of the nodes sliding on a contact.
-#include <cmath>
+#include "sim/spring_forces.h"
 
-#include "sim/world.h"
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define TOFU_HAVE_AVX2_KERNEL 1
+#endif
 
 namespace tofu {
+namespace {
 
-void accumulate_forces(tofu_world& w) {
-  const tofu_mesh& mesh = *w.mesh;
-  const size_t n = w.masses.size(), s = mesh.spring_count();
-  const double* x = w.positions.data();
-  double* f = w.forces.data();
-  const double gx = w.def.gravity[0], gy = w.def.gravity[1], gz = w.def.gravity[2];
-  for (size_t i = 0; i < n; ++i) {
-    const double m = w.masses[i];
-    f[3 * i] = m * gx;
-    f[3 * i + 1] = m * gy;
-    f[3 * i + 2] = m * gz;
-  }
-  const uint32_t* ends = mesh.springs.data();
-  const double* rest = mesh.rest_lengths.data();
-  const uint8_t* alive = w.spring_alive.data();
-  const double k = w.def.material.spring_k;
-  for (size_t e = 0; e < s; ++e) {
-    if (!alive[e]) continue;  // a cut spring exerts no force
-    const size_t a = 3 * size_t(ends[2 * e]), b = 3 * size_t(ends[2 * e + 1]);
-    const double dx = x[b] - x[a], dy = x[b + 1] - x[a + 1], dz = x[b + 2] - x[a + 2];
+// A spring shorter than this has no direction: the floor keeps the scale
+// finite, and d = 0 then makes it push nowhere. Branch-free.
+constexpr double kMinLength = 1e-200;
+
+struct SpringPass {
+  const double* x;        // positions, 3 per node
+  const uint32_t* ends;   // 2 per spring
+  const double* rest;     // l0
+  const uint8_t* alive;
+  double k;
+  double* force;          // 4 per spring: F_x, F_y, F_z, 0
+};
+
+void springs_scalar(const SpringPass& p, size_t first, size_t last) {
+  for (size_t e = first; e < last; ++e) {
+    const size_t a = 3 * size_t(p.ends[2 * e]), b = 3 * size_t(p.ends[2 * e + 1]);
+    const double dx = p.x[b] - p.x[a], dy = p.x[b + 1] - p.x[a + 1], dz = p.x[b + 2] - p.x[a + 2];
     const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
-    if (len == 0) continue;  // no direction: a zero-length spring pushes nowhere
-    const double scale = k * (len - rest[e]) / len;  // > 0 stretched: a is pulled to b
-    f[a] += scale * dx, f[a + 1] += scale * dy, f[a + 2] += scale * dz;
-    f[b] -= scale * dx, f[b + 1] -= scale * dy, f[b + 2] -= scale * dz;
+    const double scale = p.k * double(p.alive[e]) * (len - p.rest[e]) / std::max(len, kMinLength);
+    double* f = p.force + 4 * e;
+    f[0] = scale * dx, f[1] = scale * dy, f[2] = scale * dz, f[3] = 0.0;
   }
-  for (const Contact& c : w.contacts) {
-    if (c.hold != kSliding) continue;
-    for (int d = 0; d < 3; ++d) f[3 * size_t(c.node) + d] += c.slide_force[d];
+}
+
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+// Four springs at a time. Each end's (x, y, z) comes in with one masked load
+// (gathers are slow on CPUs with the GDS microcode fix), so each spring's d
+// is one register; sqrt and the division run four-wide. The same operations
+// in the same order as springs_scalar (no fused multiply-add): both give the
+// same bits.
+__attribute__((target("avx2"))) size_t springs_avx2(const SpringPass& p, size_t count) {
+  const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
+  const __m256d k = _mm256_set1_pd(p.k), floor = _mm256_set1_pd(kMinLength);
+  size_t e = 0;
+  for (; e + 4 <= count; e += 4) {
+    __m256d d[4], sq[4];
+    for (int j = 0; j < 4; ++j) {
+      const double* a = p.x + 3 * size_t(p.ends[2 * (e + j)]);
+      const double* b = p.x + 3 * size_t(p.ends[2 * (e + j) + 1]);
+      d[j] = _mm256_sub_pd(_mm256_maskload_pd(b, xyz), _mm256_maskload_pd(a, xyz));  // (dx, dy, dz, 0)
+      sq[j] = _mm256_mul_pd(d[j], d[j]);
+    }
+    // (dx^2 + dy^2) + dz^2 for the four springs, as the scalar loop adds.
+    const __m256d t01 = _mm256_hadd_pd(sq[0], sq[1]), t23 = _mm256_hadd_pd(sq[2], sq[3]);
+    const __m256d len2 = _mm256_add_pd(_mm256_permute2f128_pd(t01, t23, 0x20), _mm256_permute2f128_pd(t01, t23, 0x31));
+    const __m256d len = _mm256_sqrt_pd(len2);
+    int packed_alive;
+    __builtin_memcpy(&packed_alive, p.alive + e, 4);
+    const __m256d alive = _mm256_cvtepi32_pd(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(packed_alive)));
+    const __m256d stretch = _mm256_sub_pd(len, _mm256_loadu_pd(p.rest + e));
+    const __m256d scale = _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(k, alive), stretch), _mm256_max_pd(len, floor));
+    double* out = p.force + 4 * e;
+    _mm256_storeu_pd(out + 0, _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0x00), d[0]));
+    _mm256_storeu_pd(out + 4, _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0x55), d[1]));
+    _mm256_storeu_pd(out + 8, _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0xAA), d[2]));
+    _mm256_storeu_pd(out + 12, _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0xFF), d[3]));
   }
+  return e;
+}
+
+// TOFU_NO_SIMD=1 in the environment forces the scalar loop (same results).
+bool use_avx2() {
+  static const bool use = __builtin_cpu_supports("avx2") && !std::getenv("TOFU_NO_SIMD");
+  return use;
+}
+#endif
+
+}  // namespace
+
+void compute_spring_forces(tofu_world& w) {
+  const tofu_mesh& mesh = *w.mesh;
+  const SpringPass pass{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(),
+                        w.spring_alive.data(), w.def.material.spring_k, w.spring_force.data()};
+  const size_t count = mesh.spring_count();
+  size_t done = 0;
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+  if (use_avx2()) done = springs_avx2(pass, count);
+#endif
+  springs_scalar(pass, done, count);
 }
 
 Eigen::Vector3d spring_force_at(const tofu_world& w, uint32_t node) {
@@ -45,13 +100,13 @@ Eigen::Vector3d spring_force_at(const tofu_world& w, uint32_t node) {
   const Eigen::Vector3d xi(x[3 * node], x[3 * node + 1], x[3 * node + 2]);
   Eigen::Vector3d f = Eigen::Vector3d::Zero();
   for (uint32_t j = mesh.node_spring_offset[node]; j < mesh.node_spring_offset[node + 1]; ++j) {
-    const uint32_t e = mesh.node_spring_index[j];
-    if (!w.spring_alive[e]) continue;
-    const uint32_t other = mesh.springs[2 * e] == node ? mesh.springs[2 * e + 1] : mesh.springs[2 * e];
+    const uint32_t slot = mesh.node_spring_slot[j];
+    if (!w.spring_alive[slot >> 1]) continue;
+    const uint32_t other = mesh.springs[slot ^ 1];
     const Eigen::Vector3d d = Eigen::Vector3d(x[3 * other], x[3 * other + 1], x[3 * other + 2]) - xi;
     const double len = d.norm();
     if (len == 0) continue;
-    f += k * (len - mesh.rest_lengths[e]) / len * d;
+    f += k * (len - mesh.rest_lengths[slot >> 1]) / len * d;
   }
   return f;
 }

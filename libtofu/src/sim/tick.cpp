@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "sim/world.h"
+#include "sim/spring_forces.h"
 
 namespace tofu {
 namespace {
@@ -53,13 +53,15 @@ tofu_status tick(tofu_world& w) {
   bool any_sliding = false;
   for (const Contact& c : w.contacts) any_sliding |= c.hold == kSliding;
   for (uint32_t k = 0; k < w.def.substeps; ++k) {
-    accumulate_forces(w);
+    compute_spring_forces(w);
     integrate_exponential(w);
     if (any_sliding) project_sliding_contacts(w);
   }
 
+  const bool energy = w.def.features & TOFU_FEATURE_ENERGY;
+  double elastic = -1.0;  // summed by the cutting pass when both are on
   size_t cut = 0;
-  if (w.def.features & TOFU_FEATURE_CUTTING) cut = cut_overstretched_springs(w);
+  if (w.def.features & TOFU_FEATURE_CUTTING) cut = cut_overstretched_springs(w, energy ? &elastic : nullptr);
 
   const long bad_x = first_non_finite(w.positions), bad_v = first_non_finite(w.velocities);
   if (bad_x >= 0 || bad_v >= 0) {
@@ -78,7 +80,7 @@ tofu_status tick(tofu_world& w) {
   for (const Contact& c : w.contacts) r.ground_contact_count += c.body == kGround && c.hold != kFree;
   r.springs_cut_last_tick = cut;
   r.springs_alive -= cut;
-  if (w.def.features & TOFU_FEATURE_ENERGY) update_energy(w);
+  if (energy) update_energy(w, elastic);
   r.tick += 1;
   r.time = double(r.tick) * w.def.time_step;
   return TOFU_OK;

@@ -59,6 +59,8 @@ struct Snapshot {
   std::vector<uint8_t> hold;
 };
 
+struct VisibleSurface;  // sim/visible_surface.h
+
 }  // namespace tofu
 
 struct tofu_world {
@@ -74,7 +76,9 @@ struct tofu_world {
   std::vector<double> masses;        // m_i
   std::vector<double> damping;       // c_i, eq 2
   std::vector<uint8_t> hold;         // tofu::NodeHold
-  std::vector<double> forces;        // 3n scratch: eq 5 + gravity
+  // Per spring, scratch of spring_forces.h: eq 5 on the spring's first
+  // end as (x, y, z, 0), one 32-byte row a spring for the per-node sums.
+  std::vector<double> spring_force;
   tofu::ExponentialConstants exponential;
   // Per spring: the cut threshold (l_p l0)^2, only with TOFU_FEATURE_CUTTING.
   std::vector<double> cut_length_squared;
@@ -89,6 +93,11 @@ struct tofu_world {
 
   tofu_step_report report{};
   tofu::Snapshot before_tick;  // for the rollback of a rejected tick
+
+  // The visible surface's buffers (sim/visible_surface.cpp), made by the
+  // first tofu_world_surface call, only with TOFU_FEATURE_RENDER_GEOMETRY.
+  // A shared_ptr so this header needs only the declaration above.
+  std::shared_ptr<tofu::VisibleSurface> visible_surface;
 };
 
 namespace tofu {
@@ -101,18 +110,19 @@ void move_tool(tofu_world& w, Pose* from);
 // contact.cpp (step 2): hold nodes on the tool and on the ground.
 void update_contacts(tofu_world& w, const Pose& tool_from);
 void project_sliding_contacts(tofu_world& w);
-// spring_forces.cpp (eq 5 + gravity, the sliding contacts' extra force).
-void accumulate_forces(tofu_world& w);
-// Sum of eq 5 at one node (for contact decisions and eq 6).
+// spring_forces.cpp: compute_spring_forces (spring_forces.h), and the sum
+// of eq 5 at one node from the current positions (contacts and eq 6).
 Eigen::Vector3d spring_force_at(const tofu_world& w, uint32_t node);
 // integrate_exponential.cpp (step 3).
 void compute_exponential_constants(tofu_world& w);
 void integrate_exponential(tofu_world& w);
-// cutting.cpp (step 4, eq 8): returns the number of springs cut.
-size_t cut_overstretched_springs(tofu_world& w);
+// cutting.cpp (step 4, eq 8): returns the number of springs cut; with
+// TOFU_FEATURE_ENERGY it also sums the elastic energy of the springs left.
+size_t cut_overstretched_springs(tofu_world& w, double* elastic_energy);
 // reaction.cpp (step 5, eqs 6-7).
 void update_reaction_force(tofu_world& w);
-// energy.cpp.
-void update_energy(tofu_world& w);
+// energy.cpp: kinetic + potential into the report; elastic < 0 means
+// "sum the springs here", else it was summed by the cutting pass.
+void update_energy(tofu_world& w, double elastic = -1.0);
 
 }  // namespace tofu
