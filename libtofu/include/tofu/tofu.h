@@ -160,8 +160,17 @@ TOFU_API tofu_tool_def tofu_tool_diagonal_stick(void); /* 3 x 10 mm, 50 mm      
 
 typedef struct tofu_world tofu_world;
 
+/* How step 3 advances the free nodes; the rest of the tick (tool, contact,
+   cutting, reaction force) is the same for all. docs/accuracy.md compares
+   them; tofu_world_stable_time_step tells how large tau may be. */
 typedef enum tofu_integrator {
-  TOFU_INTEGRATOR_EXPONENTIAL = 0 /* eqs 3-4, exact for constant force      */
+  TOFU_INTEGRATOR_EXPONENTIAL = 0,      /* the paper's eqs 3-4: exact for a
+                                           constant force, explicit in the springs */
+  TOFU_INTEGRATOR_SYMPLECTIC_EULER = 1, /* v += h f/m, damping implicit, x += h v  */
+  TOFU_INTEGRATOR_IMPLICIT_EULER = 2,   /* linearized backward Euler (Baraff and
+                                           Witkin), sparse conjugate gradient      */
+  TOFU_INTEGRATOR_XPBD = 3              /* extended position-based dynamics:
+                                           springs as constraints of compliance 1/k */
 } tofu_integrator;
 
 /* Parts a scene may switch off: an off part allocates nothing and costs
@@ -194,6 +203,11 @@ typedef struct tofu_world_def {
   double ground_height;     /* m (0)                                        */
   uint32_t force_filter_window; /* ticks averaged into F_b, eq 7 (5)        */
   uint32_t features;        /* TOFU_FEATURE_* bits (TOFU_FEATURE_ALL)       */
+  /* Iterative integrators: XPBD constraint sweeps per substep (0: 1, as in
+     Macklin's small steps); implicit Euler's conjugate-gradient cap (0: 200)
+     and its relative residual (0: 1e-10). */
+  uint32_t solver_iterations;
+  double solver_tolerance;
 } tofu_world_def;
 
 typedef struct tofu_step_report {
@@ -239,6 +253,11 @@ TOFU_API const double* tofu_world_velocities(const tofu_world* world);  /* 3*nod
 TOFU_API const double* tofu_world_masses(const tofu_world* world);      /* m_i          */
 TOFU_API const double* tofu_world_damping(const tofu_world* world);     /* c_i, eq 2    */
 TOFU_API const uint8_t* tofu_world_spring_alive(const tofu_world* world); /* 0 = cut   */
+/* Largest tau (s) at which the world's integrator stays stable with its
+   current springs, masses and substeps, from the largest eigenvalue of the
+   mass-weighted stiffness (power iteration). +inf for the unconditionally
+   stable integrators (implicit Euler, XPBD). */
+TOFU_API tofu_status tofu_world_stable_time_step(const tofu_world* world, double* out);
 /* Bytes of heap memory the world holds (not counting its mesh): what a
    scene pays for the parts it uses. */
 TOFU_API size_t tofu_world_memory_bytes(const tofu_world* world);

@@ -30,6 +30,26 @@ void restore(tofu_world& w, const Snapshot& s, const Pose& tool_from) {
   w.tool.pose = tool_from;
 }
 
+// Step 3 once, with h = tau / substeps, by the world's integrator.
+tofu_status integrate_substep(tofu_world& w) {
+  switch (w.def.integrator) {
+    case TOFU_INTEGRATOR_EXPONENTIAL:
+      compute_spring_forces(w);
+      integrate_exponential(w);
+      return TOFU_OK;
+    case TOFU_INTEGRATOR_SYMPLECTIC_EULER:
+      compute_spring_forces(w);
+      integrate_symplectic_euler(w);
+      return TOFU_OK;
+    case TOFU_INTEGRATOR_IMPLICIT_EULER:
+      return integrate_implicit_euler(w);
+    case TOFU_INTEGRATOR_XPBD:
+      integrate_xpbd(w);
+      return TOFU_OK;
+  }
+  return TOFU_OK;
+}
+
 // Index of the first non-finite state value, or -1.
 long first_non_finite(const std::vector<double>& a) {
   double sum = 0;
@@ -53,8 +73,11 @@ tofu_status tick(tofu_world& w) {
   bool any_sliding = false;
   for (const Contact& c : w.contacts) any_sliding |= c.hold == kSliding;
   for (uint32_t k = 0; k < w.def.substeps; ++k) {
-    compute_spring_forces(w);
-    integrate_exponential(w);
+    if (tofu_status s = integrate_substep(w); s != TOFU_OK) {
+      restore(w, w.before_tick, tool_from);
+      w.report = report_before;
+      return s;
+    }
     if (any_sliding) project_sliding_contacts(w);
   }
 

@@ -51,6 +51,20 @@ struct ExponentialConstants {
   std::vector<double> force_to_position;     // (h - phi)/c            (-> h^2/2m)
 };
 
+// Implicit Euler's solver state (integrate_implicit.cpp); only that
+// integrator allocates it.
+struct ImplicitSolver;
+void destroy_implicit_solver(ImplicitSolver*);
+struct ImplicitSolverDeleter {
+  void operator()(ImplicitSolver* s) const { destroy_implicit_solver(s); }
+};
+
+// XPBD's state (integrate_xpbd.cpp).
+struct XpbdState {
+  std::vector<double> previous;  // 3n: positions at the substep's start
+  std::vector<double> lambda;    // per spring: accumulated Lagrange multiplier
+};
+
 // Everything a failed tick must put back.
 struct Snapshot {
   std::vector<double> positions, velocities;
@@ -79,7 +93,11 @@ struct tofu_world {
   // Per spring, scratch of spring_forces.h: eq 5 on the spring's first
   // end as (x, y, z, 0), one 32-byte row a spring for the per-node sums.
   std::vector<double> spring_force;
-  tofu::ExponentialConstants exponential;
+  tofu::ExponentialConstants exponential;  // TOFU_INTEGRATOR_EXPONENTIAL only
+  std::unique_ptr<tofu::ImplicitSolver, tofu::ImplicitSolverDeleter> implicit;  // _IMPLICIT_EULER only
+  std::unique_ptr<tofu::XpbdState> xpbd;    // TOFU_INTEGRATOR_XPBD only
+  // Symplectic Euler and XPBD: per node exp(-c h / m), the damping over a substep.
+  std::vector<double> damping_decay;
   // Per spring: the cut threshold (l_p l0)^2, only with TOFU_FEATURE_CUTTING.
   std::vector<double> cut_length_squared;
 
@@ -116,6 +134,13 @@ Eigen::Vector3d spring_force_at(const tofu_world& w, uint32_t node);
 // integrate_exponential.cpp (step 3).
 void compute_exponential_constants(tofu_world& w);
 void integrate_exponential(tofu_world& w);
+// The other integrators of step 3, one file each.
+void compute_damping_decay(tofu_world& w);
+void integrate_symplectic_euler(tofu_world& w);
+tofu_status create_implicit_solver(tofu_world& w);
+tofu_status integrate_implicit_euler(tofu_world& w);  // TOFU_E_UNSTABLE if CG fails
+void create_xpbd_state(tofu_world& w);
+void integrate_xpbd(tofu_world& w);
 // cutting.cpp (step 4, eq 8): returns the number of springs cut; with
 // TOFU_FEATURE_ENERGY it also sums the elastic energy of the springs left.
 size_t cut_overstretched_springs(tofu_world& w, double* elastic_energy);

@@ -23,7 +23,11 @@ tofu_status validate(const tofu_world_def& d) {
   if (m.friction_dynamic > m.friction_static) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic (%g) must not exceed material.friction_static (%g)", m.friction_dynamic, m.friction_static);
   if (!(finite_positive(d.time_step) && d.time_step <= 1.0)) return fail(TOFU_E_INVALID_ARGUMENT, "time_step must be in (0, 1] s, got %g", d.time_step);
   if (d.substeps < 1 || d.substeps > 100000) return fail(TOFU_E_INVALID_ARGUMENT, "substeps must be in [1, 100000], got %u", d.substeps);
-  if (d.integrator != TOFU_INTEGRATOR_EXPONENTIAL) return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not a tofu_integrator", int(d.integrator));
+  if (d.integrator < TOFU_INTEGRATOR_EXPONENTIAL || d.integrator > TOFU_INTEGRATOR_XPBD)
+    return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not a tofu_integrator", int(d.integrator));
+  if (d.solver_iterations > 1000000) return fail(TOFU_E_INVALID_ARGUMENT, "solver_iterations must be <= 1000000 (0: the integrator's default), got %u", d.solver_iterations);
+  if (!(std::isfinite(d.solver_tolerance) && d.solver_tolerance >= 0 && d.solver_tolerance < 1))
+    return fail(TOFU_E_INVALID_ARGUMENT, "solver_tolerance must be in [0, 1) (0: the default 1e-10), got %g", d.solver_tolerance);
   if (!tofu::finite3(d.gravity)) return fail(TOFU_E_INVALID_ARGUMENT, "gravity must be finite, got (%g, %g, %g)", d.gravity[0], d.gravity[1], d.gravity[2]);
   if (!std::isfinite(d.ground_height)) return fail(TOFU_E_INVALID_ARGUMENT, "ground_height must be finite, got %g", d.ground_height);
   if (d.force_filter_window < 1 || d.force_filter_window > 10000) return fail(TOFU_E_INVALID_ARGUMENT, "force_filter_window must be in [1, 10000] ticks, got %u", d.force_filter_window);
@@ -93,7 +97,17 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   w->hold.assign(n, tofu::kFree);
   w->spring_force.assign(4 * s, 0.0);
   compute_masses_and_damping(*w);
-  tofu::compute_exponential_constants(*w);
+  switch (def->integrator) {  // each integrator allocates only its own state
+    case TOFU_INTEGRATOR_EXPONENTIAL: tofu::compute_exponential_constants(*w); break;
+    case TOFU_INTEGRATOR_SYMPLECTIC_EULER: tofu::compute_damping_decay(*w); break;
+    case TOFU_INTEGRATOR_IMPLICIT_EULER:
+      if (tofu_status st = tofu::create_implicit_solver(*w); st != TOFU_OK) return st;
+      break;
+    case TOFU_INTEGRATOR_XPBD:
+      tofu::compute_damping_decay(*w);
+      tofu::create_xpbd_state(*w);
+      break;
+  }
   if (def->features & TOFU_FEATURE_CUTTING) {
     const double lp = def->material.stretch_limit;
     w->cut_length_squared.resize(s);
@@ -222,7 +236,7 @@ extern "C" size_t tofu_world_memory_bytes(const tofu_world* w) {
   return sizeof(tofu_world) + bytes_of(w->positions) + bytes_of(w->velocities) + bytes_of(w->spring_alive) +
          bytes_of(w->masses) + bytes_of(w->damping) + bytes_of(w->hold) + bytes_of(w->spring_force) +
          bytes_of(k.decay) + bytes_of(k.velocity_to_position) + bytes_of(k.force_to_velocity) +
-         bytes_of(k.force_to_position) + bytes_of(w->cut_length_squared) + bytes_of(w->contacts) +
+         bytes_of(k.force_to_position) + bytes_of(w->damping_decay) + bytes_of(w->cut_length_squared) + bytes_of(w->contacts) +
          bytes_of(w->force_history) + bytes_of(b.positions) + bytes_of(b.velocities) +
          bytes_of(b.spring_alive) + bytes_of(b.contacts) + bytes_of(b.hold);
 }
