@@ -31,11 +31,38 @@ Eigen::Vector3d node_position(const tofu_world& w, uint32_t i) {
   return {x[0], x[1], x[2]};
 }
 
+// Kinetic + gravitational energy of node i and the elastic energy of its
+// live springs: moving one node changes the world's energy by exactly the
+// change of this.
+double local_energy(const tofu_world& w, uint32_t i) {
+  const tofu_mesh& mesh = *w.mesh;
+  const double* x = w.positions.data();
+  const double* v = &w.velocities[3 * size_t(i)];
+  const double* g = w.def.gravity;
+  const double m = w.masses[i];
+  double e = 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) -
+             m * (g[0] * x[3 * i] + g[1] * x[3 * i + 1] + g[2] * x[3 * i + 2]);
+  for (uint32_t j = mesh.node_spring_offset[i]; j < mesh.node_spring_offset[i + 1]; ++j) {
+    const uint32_t slot = mesh.node_spring_slot[j];
+    if (!w.spring_alive[slot >> 1]) continue;
+    const size_t o = 3 * size_t(mesh.springs[slot ^ 1]);
+    const double dx = x[o] - x[3 * i], dy = x[o + 1] - x[3 * i + 1], dz = x[o + 2] - x[3 * i + 2];
+    const double stretch = std::sqrt(dx * dx + dy * dy + dz * dz) - mesh.rest_lengths[slot >> 1];
+    e += 0.5 * w.def.material.spring_k * stretch * stretch;
+  }
+  return e;
+}
+
+// Every move of a node by a body goes through here, so the tick guard knows
+// how much energy the tool and the ground put in (TOFU_FEATURE_ENERGY).
 void set_node(tofu_world& w, uint32_t i, const Eigen::Vector3d& x, const Eigen::Vector3d& v) {
+  const bool track = w.def.features & TOFU_FEATURE_ENERGY;
+  if (track) w.energy_from_bodies -= local_energy(w, i);
   for (int d = 0; d < 3; ++d) {
     w.positions[3 * size_t(i) + d] = x[d];
     w.velocities[3 * size_t(i) + d] = v[d];
   }
+  if (track) w.energy_from_bodies += local_energy(w, i);
 }
 
 // Decide stuck / sliding / released for a contact kept from the last tick;

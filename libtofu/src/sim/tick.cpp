@@ -60,12 +60,46 @@ long first_non_finite(const std::vector<double>& a) {
   return -1;
 }
 
+// The guard's energy test. A stable tick loses energy to damping, friction
+// and cuts, and gains only what the tool and the ground put in and what
+// gravity releases; an unstable one multiplies it. Two limits:
+//  - in one tick, no gain above twice the energy in play (XPBD's single
+//    sweep on stiff springs may add some; a fast blow-up passes any factor);
+//  - kinetic + elastic energy never above four times the budget: the
+//    energy at creation (or set_state) plus everything put in since, which
+//    catches a slow blow-up that grows a few percent a tick. Not for XPBD,
+//    whose projections turn a contact's push into motion without regard
+//    for energy (it is unconditionally stable: the other tests hold).
+// Symplectic Euler is exempt (its true energy swings by a factor
+// (1 + w h/2)/(1 - w h/2) in a stable run); the non-finite test still holds.
+tofu_status check_energy(tofu_world& w, const tofu_step_report& before, double elastic_before) {
+  if (w.def.integrator == TOFU_INTEGRATOR_SYMPLECTIC_EULER) return TOFU_OK;
+  const double start = before.kinetic_energy + before.potential_energy;
+  const double end = w.report.kinetic_energy + w.report.potential_energy;
+  const double gravity_release = (before.potential_energy - elastic_before) - (w.report.potential_energy - w.elastic_energy);
+  const double in_play = before.kinetic_energy + elastic_before + std::abs(w.energy_from_bodies) + std::abs(gravity_release);
+  const double gained = end - start - w.energy_from_bodies;
+  const double budget = w.energy_budget + std::max(0.0, w.energy_from_bodies + gravity_release);
+  const double moving = w.report.kinetic_energy + w.elastic_energy;
+  const bool within_budget = w.def.integrator == TOFU_INTEGRATOR_XPBD || moving <= 4.0 * budget + 1e-15;
+  if (gained <= 2.0 * in_play + 1e-15 && within_budget) {
+    w.energy_budget = budget;
+    return TOFU_OK;
+  }
+  return fail(TOFU_E_UNSTABLE, "tick %llu rejected and rolled back: the energy grew by %g J to %g J of motion and "
+              "stretch, beyond the %g J the tool, the ground and gravity put in: the integration is unstable at "
+              "time step %g s (see tofu_world_stable_time_step)",
+              (unsigned long long)(before.tick + 1), gained, moving, budget, w.def.time_step);
+}
+
 }  // namespace
 
 tofu_status tick(tofu_world& w) {
   save(w, w.before_tick);
   const tofu_step_report report_before = w.report;
 
+  w.energy_from_bodies = 0;
+  const double elastic_before = w.elastic_energy;
   Pose tool_from;
   move_tool(w, &tool_from);
   update_contacts(w, tool_from);
@@ -97,13 +131,22 @@ tofu_status tick(tofu_world& w) {
                 w.def.time_step);
   }
 
+  if (energy) {
+    update_energy(w, elastic);
+    if (tofu_status s = check_energy(w, report_before, elastic_before); s != TOFU_OK) {
+      restore(w, w.before_tick, tool_from);
+      w.report = report_before;
+      w.elastic_energy = elastic_before;
+      return s;
+    }
+  }
+
   tofu_step_report& r = w.report;
   update_reaction_force(w);
   r.ground_contact_count = 0;
   for (const Contact& c : w.contacts) r.ground_contact_count += c.body == kGround && c.hold != kFree;
   r.springs_cut_last_tick = cut;
   r.springs_alive -= cut;
-  if (energy) update_energy(w, elastic);
   r.tick += 1;
   r.time = double(r.tick) * w.def.time_step;
   return TOFU_OK;

@@ -111,6 +111,11 @@ struct tofu_world {
 
   tofu_step_report report{};
   tofu::Snapshot before_tick;  // for the rollback of a rejected tick
+  // Energy the tool and the ground put in during this tick (contact.cpp),
+  // for the tick guard; J.
+  double energy_from_bodies = 0;
+  double elastic_energy = 0;  // of the live springs at the end of the last tick, J
+  double energy_budget = 0;   // kinetic + elastic at creation/set_state + all put in since, J
 
   // The visible surface's buffers (sim/visible_surface.cpp), made by the
   // first tofu_world_surface call, only with TOFU_FEATURE_RENDER_GEOMETRY.

@@ -123,7 +123,10 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   w->before_tick.contacts.reserve(n);
   w->report.struct_size = sizeof(tofu_step_report);
   w->report.springs_alive = s;
-  if (def->features & TOFU_FEATURE_ENERGY) tofu::update_energy(*w);
+  if (def->features & TOFU_FEATURE_ENERGY) {
+    tofu::update_energy(*w);
+    w->energy_budget = w->report.kinetic_energy + w->elastic_energy;
+  }
   *out = w.release();
   return TOFU_OK;
   TOFU_GUARD_END
@@ -258,6 +261,9 @@ extern "C" tofu_status tofu_world_set_state(tofu_world* w, const double* positio
   if (velocities) std::memmove(w->velocities.data(), velocities, n3 * sizeof(double));
   for (const auto& c : w->contacts) w->hold[c.node] = tofu::kFree;
   w->contacts.clear();
-  if (w->def.features & TOFU_FEATURE_ENERGY) tofu::update_energy(*w);
+  if (w->def.features & TOFU_FEATURE_ENERGY) {
+    tofu::update_energy(*w);
+    w->energy_budget = w->report.kinetic_energy + w->elastic_energy;
+  }
   return TOFU_OK;
 }

@@ -1,0 +1,103 @@
+// The tick guard: a tick that goes non-finite, or gains far more energy
+// than the tool, the ground and gravity put in, is refused with
+// TOFU_E_UNSTABLE, and the world is exactly as it was before that tick.
+#include <cmath>
+#include <cstring>
+
+#include "test_helpers.h"
+
+namespace {
+
+MeshPtr small_block() {
+  tofu_mesh_def d = tofu_mesh_def_default();
+  d.size[0] = d.size[1] = d.size[2] = 0.012;
+  d.spacing = 0.004;
+  return build_mesh(d);
+}
+
+struct State {
+  std::vector<double> x, v;
+  std::vector<uint8_t> alive;
+  tofu_step_report report;
+};
+
+State state_of(const tofu_world* w, const tofu_mesh* m) {
+  tofu_mesh_info info{};
+  tofu_mesh_get_info(m, &info);
+  const size_t n3 = 3 * tofu_world_node_count(w);
+  return {std::vector<double>(tofu_world_positions(w), tofu_world_positions(w) + n3),
+          std::vector<double>(tofu_world_velocities(w), tofu_world_velocities(w) + n3),
+          std::vector<uint8_t>(tofu_world_spring_alive(w), tofu_world_spring_alive(w) + info.spring_count),
+          report_of(w)};
+}
+
+void expect_same(const State& a, const State& b) {
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.v, b.v);
+  EXPECT_EQ(a.alive, b.alive);
+  EXPECT_EQ(a.report.tick, b.report.tick);
+  EXPECT_EQ(a.report.kinetic_energy, b.report.kinetic_energy);
+}
+
+// Steps until refused; returns the refused tick's status with the state
+// just before it in *before.
+tofu_status run_until_refused(tofu_world* w, const tofu_mesh* m, State* before, int max_ticks) {
+  for (int t = 0; t < max_ticks; ++t) {
+    *before = state_of(w, m);
+    const tofu_status s = tofu_world_step(w, 1);
+    if (s != TOFU_OK) return s;
+  }
+  return TOFU_OK;
+}
+
+TEST(TickGuard, EnergyBlowUpIsRefusedAndRolledBack) {
+  MeshPtr mesh = small_block();
+  tofu_world_def def = tofu_world_def_default();
+  def.material.damping_alpha = 0.05;
+  def.features &= ~uint32_t(TOFU_FEATURE_GROUND);
+  def.gravity[1] = 0;
+  WorldPtr probe = make_world(mesh.get(), def);
+  double limit = 0;
+  ASSERT_EQ(tofu_world_stable_time_step(probe.get(), &limit), TOFU_OK);
+  def.time_step = 3 * limit;
+  WorldPtr w = make_world(mesh.get(), def);
+  const size_t n3 = 3 * tofu_world_node_count(w.get());
+  std::vector<double> kick(n3);
+  for (size_t i = 0; i < n3; ++i) kick[i] = 1e-4 * std::sin(1.7 * double(i));
+  ASSERT_EQ(tofu_world_set_state(w.get(), nullptr, kick.data()), TOFU_OK);
+  State before;
+  ASSERT_EQ(run_until_refused(w.get(), mesh.get(), &before, 2000), TOFU_E_UNSTABLE);
+  EXPECT_NE(std::strstr(tofu_last_error(), "rolled back"), nullptr) << tofu_last_error();
+  expect_same(state_of(w.get(), mesh.get()), before);
+  for (double x : before.x) ASSERT_TRUE(std::isfinite(x));
+  // Refused again from the same state: nothing changes, however often.
+  EXPECT_EQ(tofu_world_step(w.get(), 1), TOFU_E_UNSTABLE);
+  expect_same(state_of(w.get(), mesh.get()), before);
+}
+
+TEST(TickGuard, NonFiniteTickIsRefusedAndRolledBack) {
+  MeshPtr mesh = small_block();
+  tofu_world_def def = tofu_world_def_default();
+  def.material.spring_k = 1e306;  // finite, but eq 5 overflows once a spring stretches
+  def.material.damping_alpha = 0;  // (damping this stiff would freeze every node)
+  def.features &= ~uint32_t(TOFU_FEATURE_ENERGY);  // only the finiteness test
+  WorldPtr w = make_world(mesh.get(), def);
+  State before;
+  ASSERT_EQ(run_until_refused(w.get(), mesh.get(), &before, 100), TOFU_E_UNSTABLE);
+  EXPECT_NE(std::strstr(tofu_last_error(), "non-finite"), nullptr) << tofu_last_error();
+  expect_same(state_of(w.get(), mesh.get()), before);
+}
+
+TEST(TickGuard, PaperPressIsNeverRefused) {
+  MeshPtr mesh = build_mesh(tofu_mesh_def_default());
+  WorldPtr w = make_world(mesh.get(), tofu_world_def_default());
+  const tofu_tool_def stick = tofu_tool_round_stick();
+  ASSERT_EQ(tofu_world_set_tool(w.get(), &stick), TOFU_OK);
+  for (int t = 0; t < 12000; ++t) {  // 12 mm deep at 1 mm/s, cutting on the way
+    const double pos[3] = {0, 0.031 - 1e-6 * t, 0};
+    ASSERT_EQ(tofu_world_set_tool_pose(w.get(), pos, nullptr), TOFU_OK);
+    ASSERT_EQ(tofu_world_step(w.get(), 1), TOFU_OK) << tofu_last_error();
+  }
+}
+
+}  // namespace
