@@ -56,6 +56,10 @@ double local_energy(const tofu_world& w, uint32_t i) {
 // Every move of a node by a body goes through here, so the tick guard knows
 // how much energy the tool and the ground put in (TOFU_FEATURE_ENERGY).
 void set_node(tofu_world& w, uint32_t i, const Eigen::Vector3d& x, const Eigen::Vector3d& v) {
+  double* xi = &w.positions[3 * size_t(i)];
+  double* vi = &w.velocities[3 * size_t(i)];
+  if (xi[0] == x[0] && xi[1] == x[1] && xi[2] == x[2] && vi[0] == v[0] && vi[1] == v[1] && vi[2] == v[2])
+    return;  // a node resting on its body: nothing changes
   const bool track = w.def.features & TOFU_FEATURE_ENERGY;
   if (track) w.energy_from_bodies -= local_energy(w, i);
   for (int d = 0; d < 3; ++d) {

@@ -1,63 +1,111 @@
 // Step 4, eq 8: a spring longer than l_p l0 is cut; a cut spring exerts no
 // force afterwards (spring_forces.cpp zeroes it). The energy bookkeeping
-// rides on the same pass, since both need every spring's length.
+// rides on the same pass, since both need every spring's length. Like the
+// force pass, the lengths are computed four at a time with AVX2 where the
+// CPU has it, with the same operations in the same order as the scalar
+// loop, and the energy is summed spring by spring: both give the same bits.
 #include <cmath>
+#include <cstdlib>
 
 #include "sim/world.h"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define TOFU_HAVE_AVX2_KERNEL 1
+#endif
 
 namespace tofu {
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define TOFU_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define TOFU_SIMD_CLONES
-#endif
-
-TOFU_SIMD_CLONES
-size_t cut_pass(const double* x, const uint32_t* ends, const double* limit2, uint8_t* alive, size_t s) {
-  size_t cut = 0;
-  for (size_t e = 0; e < s; ++e) {
-    const size_t a = 3 * size_t(ends[2 * e]), b = 3 * size_t(ends[2 * e + 1]);
-    const double dx = x[b] - x[a], dy = x[b + 1] - x[a + 1], dz = x[b + 2] - x[a + 2];
-    const uint8_t keep = dx * dx + dy * dy + dz * dz <= limit2[e];
-    cut += alive[e] & !keep;
-    alive[e] &= keep;
-  }
-  return cut;
-}
-
-TOFU_SIMD_CLONES
-double cut_pass_with_energy(const double* x, const uint32_t* ends, const double* limit2, const double* rest,
-                            double k, uint8_t* alive, size_t s, size_t* cut_out) {
+struct CutPass {
+  const double* x;
+  const uint32_t* ends;
+  const double* limit2;  // (l_p l0)^2
+  const double* rest;    // l0, only with energy
+  double half_k;
+  uint8_t* alive;
   size_t cut = 0;
   double elastic = 0;
-  for (size_t e = 0; e < s; ++e) {
-    const size_t a = 3 * size_t(ends[2 * e]), b = 3 * size_t(ends[2 * e + 1]);
-    const double dx = x[b] - x[a], dy = x[b + 1] - x[a + 1], dz = x[b + 2] - x[a + 2];
-    const double len2 = dx * dx + dy * dy + dz * dz;
-    const uint8_t keep = len2 <= limit2[e];
-    cut += alive[e] & !keep;
-    alive[e] &= keep;
-    const double stretch = std::sqrt(len2) - rest[e];
-    elastic += alive[e] ? 0.5 * k * stretch * stretch : 0.0;
+};
+
+// One spring's verdict from its squared length.
+template <bool kEnergy>
+inline void judge(CutPass& p, size_t e, double len2) {
+  const uint8_t keep = len2 <= p.limit2[e];
+  p.cut += p.alive[e] & !keep;
+  p.alive[e] &= keep;
+  if (kEnergy && p.alive[e]) {
+    const double stretch = std::sqrt(len2) - p.rest[e];
+    p.elastic += p.half_k * stretch * stretch;
   }
-  *cut_out = cut;
-  return elastic;
+}
+
+template <bool kEnergy>
+void cut_scalar(CutPass& p, size_t first, size_t last) {
+  for (size_t e = first; e < last; ++e) {
+    const size_t a = 3 * size_t(p.ends[2 * e]), b = 3 * size_t(p.ends[2 * e + 1]);
+    const double dx = p.x[b] - p.x[a], dy = p.x[b + 1] - p.x[a + 1], dz = p.x[b + 2] - p.x[a + 2];
+    judge<kEnergy>(p, e, dx * dx + dy * dy + dz * dz);
+  }
+}
+
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+template <bool kEnergy>
+__attribute__((target("avx2"))) size_t cut_avx2(CutPass& p, size_t count) {
+  const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
+  size_t e = 0;
+  for (; e + 4 <= count; e += 4) {
+    __m256d sq[4];
+    for (int j = 0; j < 4; ++j) {
+      const double* a = p.x + 3 * size_t(p.ends[2 * (e + j)]);
+      const double* b = p.x + 3 * size_t(p.ends[2 * (e + j) + 1]);
+      const __m256d d = _mm256_sub_pd(_mm256_maskload_pd(b, xyz), _mm256_maskload_pd(a, xyz));
+      sq[j] = _mm256_mul_pd(d, d);
+    }
+    const __m256d t01 = _mm256_hadd_pd(sq[0], sq[1]), t23 = _mm256_hadd_pd(sq[2], sq[3]);
+    const __m256d len2 = _mm256_add_pd(_mm256_permute2f128_pd(t01, t23, 0x20), _mm256_permute2f128_pd(t01, t23, 0x31));
+    alignas(32) double lengths2[4], energies[4];
+    _mm256_store_pd(lengths2, len2);
+    if (kEnergy) {  // half_k * stretch * stretch, four at a time; summed in order below
+      const __m256d stretch = _mm256_sub_pd(_mm256_sqrt_pd(len2), _mm256_loadu_pd(p.rest + e));
+      _mm256_store_pd(energies, _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(p.half_k), stretch), stretch));
+    }
+    for (int j = 0; j < 4; ++j) {
+      judge<false>(p, e + j, lengths2[j]);
+      if (kEnergy && p.alive[e + j]) p.elastic += energies[j];
+    }
+  }
+  return e;
+}
+
+bool use_avx2() {
+  static const bool use = __builtin_cpu_supports("avx2") && !std::getenv("TOFU_NO_SIMD");
+  return use;
+}
+#endif
+
+template <bool kEnergy>
+void run(CutPass& p, size_t count) {
+  size_t done = 0;
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+  if (use_avx2()) done = cut_avx2<kEnergy>(p, count);
+#endif
+  cut_scalar<kEnergy>(p, done, count);
 }
 
 }  // namespace
 
 size_t cut_overstretched_springs(tofu_world& w, double* elastic_energy) {
   const tofu_mesh& mesh = *w.mesh;
-  const size_t s = mesh.spring_count();
-  if (!elastic_energy)
-    return cut_pass(w.positions.data(), mesh.springs.data(), w.cut_length_squared.data(), w.spring_alive.data(), s);
-  size_t cut = 0;
-  *elastic_energy = cut_pass_with_energy(w.positions.data(), mesh.springs.data(), w.cut_length_squared.data(),
-                                         mesh.rest_lengths.data(), w.def.material.spring_k,
-                                         w.spring_alive.data(), s, &cut);
-  return cut;
+  CutPass p{w.positions.data(), mesh.springs.data(), w.cut_length_squared.data(), mesh.rest_lengths.data(),
+            0.5 * w.def.material.spring_k, w.spring_alive.data()};
+  if (elastic_energy) {
+    run<true>(p, mesh.spring_count());
+    *elastic_energy = p.elastic;
+  } else {
+    run<false>(p, mesh.spring_count());
+  }
+  return p.cut;
 }
 
 }  // namespace tofu

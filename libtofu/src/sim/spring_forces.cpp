@@ -22,8 +22,15 @@ struct SpringPass {
   const double* rest;     // l0
   const uint8_t* alive;
   double k;
-  double* force;          // 4 per spring: F_x, F_y, F_z, 0
+  double* force;          // 3 per node: the sums
 };
+
+inline void add_spring(double* force, const uint32_t* ends, size_t e, double fx, double fy, double fz) {
+  double* fa = force + 3 * size_t(ends[2 * e]);
+  double* fb = force + 3 * size_t(ends[2 * e + 1]);
+  fa[0] += fx, fa[1] += fy, fa[2] += fz;
+  fb[0] -= fx, fb[1] -= fy, fb[2] -= fz;
+}
 
 void springs_scalar(const SpringPass& p, size_t first, size_t last) {
   for (size_t e = first; e < last; ++e) {
@@ -31,8 +38,7 @@ void springs_scalar(const SpringPass& p, size_t first, size_t last) {
     const double dx = p.x[b] - p.x[a], dy = p.x[b + 1] - p.x[a + 1], dz = p.x[b + 2] - p.x[a + 2];
     const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double scale = p.k * double(p.alive[e]) * (len - p.rest[e]) / std::max(len, kMinLength);
-    double* f = p.force + 4 * e;
-    f[0] = scale * dx, f[1] = scale * dy, f[2] = scale * dz, f[3] = 0.0;
+    add_spring(p.force, p.ends, e, scale * dx, scale * dy, scale * dz);
   }
 }
 
@@ -63,11 +69,12 @@ __attribute__((target("avx2"))) size_t springs_avx2(const SpringPass& p, size_t 
     const __m256d alive = _mm256_cvtepi32_pd(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(packed_alive)));
     const __m256d stretch = _mm256_sub_pd(len, _mm256_loadu_pd(p.rest + e));
     const __m256d scale = _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(k, alive), stretch), _mm256_max_pd(len, floor));
-    double* out = p.force + 4 * e;
-    _mm256_storeu_pd(out + 0, _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0x00), d[0]));
-    _mm256_storeu_pd(out + 4, _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0x55), d[1]));
-    _mm256_storeu_pd(out + 8, _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0xAA), d[2]));
-    _mm256_storeu_pd(out + 12, _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0xFF), d[3]));
+    alignas(32) double f[4][4];
+    _mm256_store_pd(f[0], _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0x00), d[0]));
+    _mm256_store_pd(f[1], _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0x55), d[1]));
+    _mm256_store_pd(f[2], _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0xAA), d[2]));
+    _mm256_store_pd(f[3], _mm256_mul_pd(_mm256_permute4x64_pd(scale, 0xFF), d[3]));
+    for (int j = 0; j < 4; ++j) add_spring(p.force, p.ends, e + j, f[j][0], f[j][1], f[j][2]);
   }
   return e;
 }
@@ -83,8 +90,13 @@ bool use_avx2() {
 
 void compute_spring_forces(tofu_world& w) {
   const tofu_mesh& mesh = *w.mesh;
+  const double* g = w.def.gravity;
+  for (size_t i = 0, n = w.masses.size(); i < n; ++i) {
+    const double m = w.masses[i];
+    w.forces[3 * i] = m * g[0], w.forces[3 * i + 1] = m * g[1], w.forces[3 * i + 2] = m * g[2];
+  }
   const SpringPass pass{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(),
-                        w.spring_alive.data(), w.def.material.spring_k, w.spring_force.data()};
+                        w.spring_alive.data(), w.def.material.spring_k, w.forces.data()};
   const size_t count = mesh.spring_count();
   size_t done = 0;
 #if defined(TOFU_HAVE_AVX2_KERNEL)

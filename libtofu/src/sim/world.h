@@ -90,9 +90,7 @@ struct tofu_world {
   std::vector<double> masses;        // m_i
   std::vector<double> damping;       // c_i, eq 2
   std::vector<uint8_t> hold;         // tofu::NodeHold
-  // Per spring, scratch of spring_forces.h: eq 5 on the spring's first
-  // end as (x, y, z, 0), one 32-byte row a spring for the per-node sums.
-  std::vector<double> spring_force;
+  std::vector<double> forces;        // 3n scratch of spring_forces.h: eq 5 + gravity
   tofu::ExponentialConstants exponential;  // TOFU_INTEGRATOR_EXPONENTIAL only
   std::unique_ptr<tofu::ImplicitSolver, tofu::ImplicitSolverDeleter> implicit;  // _IMPLICIT_EULER only
   std::unique_ptr<tofu::XpbdState> xpbd;    // TOFU_INTEGRATOR_XPBD only

@@ -95,7 +95,7 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   w->masses.resize(n);
   w->damping.resize(n);
   w->hold.assign(n, tofu::kFree);
-  w->spring_force.assign(4 * s, 0.0);
+  w->forces.assign(3 * n, 0.0);
   compute_masses_and_damping(*w);
   switch (def->integrator) {  // each integrator allocates only its own state
     case TOFU_INTEGRATOR_EXPONENTIAL: tofu::compute_exponential_constants(*w); break;
@@ -237,7 +237,7 @@ extern "C" size_t tofu_world_memory_bytes(const tofu_world* w) {
   const tofu::ExponentialConstants& k = w->exponential;
   const tofu::Snapshot& b = w->before_tick;
   return sizeof(tofu_world) + bytes_of(w->positions) + bytes_of(w->velocities) + bytes_of(w->spring_alive) +
-         bytes_of(w->masses) + bytes_of(w->damping) + bytes_of(w->hold) + bytes_of(w->spring_force) +
+         bytes_of(w->masses) + bytes_of(w->damping) + bytes_of(w->hold) + bytes_of(w->forces) +
          bytes_of(k.decay) + bytes_of(k.velocity_to_position) + bytes_of(k.force_to_velocity) +
          bytes_of(k.force_to_position) + bytes_of(w->damping_decay) + bytes_of(w->cut_length_squared) + bytes_of(w->contacts) +
          bytes_of(w->force_history) + bytes_of(b.positions) + bytes_of(b.velocities) +
