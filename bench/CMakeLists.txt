@@ -1,3 +1,41 @@
-# Benchmarks (Google Benchmark): `make bench` prints the table.
+# Benchmarks of issue 7 (Google Benchmark); bench/run_all.sh (or `make bench`)
+# runs them all and prints the table. See docs/performance.md.
+add_library(tofu_bench_common STATIC scenes.cpp reference_loop.cpp)
+target_link_libraries(tofu_bench_common PUBLIC tofu::tofu PRIVATE tofu_warnings)
+
 add_executable(tofu_bench bench_tick.cpp)
-target_link_libraries(tofu_bench PRIVATE tofu::tofu benchmark::benchmark tofu_warnings)
+target_link_libraries(tofu_bench PRIVATE tofu_bench_common benchmark::benchmark tofu_warnings)
+
+# The peer: Bullet's soft bodies (Debian: libbullet-dev), double precision if
+# the float64 build is there (as libtofu is), else the float one.
+set(TOFU_BENCH_BULLET "")
+if(PkgConfig_FOUND)
+  pkg_check_modules(BULLET64 QUIET IMPORTED_TARGET bullet-float64)
+  if(BULLET64_FOUND)
+    set(TOFU_BENCH_BULLET PkgConfig::BULLET64)
+  else()
+    pkg_check_modules(BULLET QUIET IMPORTED_TARGET bullet)
+    if(BULLET_FOUND)
+      set(TOFU_BENCH_BULLET PkgConfig::BULLET)
+    endif()
+  endif()
+endif()
+if(TOFU_BENCH_BULLET)
+  message(STATUS "bench: peer Bullet soft bodies found (${TOFU_BENCH_BULLET})")
+  add_library(tofu_bench_bullet STATIC bullet_peer.cpp)
+  # Bullet's headers are third-party: no -Werror on them.
+  target_link_libraries(tofu_bench_bullet PUBLIC tofu::tofu ${TOFU_BENCH_BULLET})
+  target_link_libraries(tofu_bench PRIVATE tofu_bench_bullet)
+  target_compile_definitions(tofu_bench PRIVATE TOFU_BENCH_HAVE_BULLET=1)
+else()
+  message(STATUS "bench: Bullet not found (apt install libbullet-dev): the peer comparison is skipped")
+endif()
+add_feature_info(TOFU_BENCH_BULLET TOFU_BENCH_BULLET "bench peer: Bullet soft bodies (libbullet-dev)")
+
+# The largest box that holds 1 kHz with one substep.
+add_executable(tofu_bench_capacity capacity.cpp)
+target_link_libraries(tofu_bench_capacity PRIVATE tofu_bench_common tofu_warnings)
+
+# Peak resident memory of the 1M-spring box.
+add_executable(tofu_peak_memory peak_memory.cpp)
+target_link_libraries(tofu_peak_memory PRIVATE tofu_bench_common tofu_warnings)

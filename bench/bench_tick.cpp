@@ -1,78 +1,225 @@
-// Ticks per second of the paper's cube press (stick in contact, cutting on)
-// and of a free block, beside the paper's 350 Hz (2.9 ms per tick for 8,000
-// springs on a 2005 dual Xeon). Run: build/bench/tofu_bench
+// tofu_bench: the throughput suites of issue 7 (Google Benchmark).
+//
+//   press/cube/<features>        the paper's cube press: round stick in
+//                                contact (3 to 5 mm deep, 1 mm/s), cutting on
+//   free/<mesh>/<features>       no tool: the block on the ground (all) or
+//                                falling freely (none, cutting)
+//   reference/<mesh>             the plain reference loop (reference_loop.h)
+//                                on the same mesh: compare with free/<mesh>/cutting
+//   bullet/<mesh>                btSoftBody with the same nodes, masses and
+//                                links (bullet_peer.h): compare with free/<mesh>/none
+// <mesh> is cube (the paper's 3 cm cube) or box10k, box100k, box1M (cubes at
+// the same 3.4 mm spacing with about that many springs). The groups run mesh
+// by mesh so the runs being compared are close in time. Every run reports
+// ticks/s and ns/spring (per spring per substep), and the world's bytes.
+//
+// Before any timing, the reference loop and libtofu are stepped 100 ticks
+// side by side on a free block with matching features (gravity and cutting,
+// no ground, no tool); the run stops if positions differ by more than 1e-9 m.
+//
+// Run: build/bench/tofu_bench   (bench/run_all.sh prints the whole table)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
 
+#include "reference_loop.h"
+#include "scenes.h"
 #include "tofu/tofu.h"
+#ifdef TOFU_BENCH_HAVE_BULLET
+#include "bullet_peer.h"
+#endif
 
 namespace {
 
-constexpr double kPaperTicksPerSecond = 350.0;
+using namespace tofu_bench;
 
-struct Scene {
+struct MeshEntry {
+  const char* name;
+  double edge;
   tofu_mesh* mesh = nullptr;
-  tofu_world* world = nullptr;
-  ~Scene() {
-    tofu_world_destroy(world);
-    tofu_mesh_destroy(mesh);
-  }
+};
+MeshEntry g_meshes[] = {{"cube", kEdgeCube}, {"box10k", kEdge10k}, {"box100k", kEdge100k}, {"box1M", kEdge1M}};
+
+// Meshes are built once, on first use, and shared by every run.
+const tofu_mesh* mesh_of(int which) {
+  MeshEntry& e = g_meshes[which];
+  if (!e.mesh) e.mesh = build_box(e.edge);
+  return e.mesh;
+}
+
+struct WorldPtr {
+  tofu_world* w = nullptr;
+  ~WorldPtr() { tofu_world_destroy(w); }
 };
 
-bool make_cube(Scene& s, uint32_t features, bool with_tool) {
-  const tofu_mesh_def mdef = tofu_mesh_def_default();
-  tofu_world_def wdef = tofu_world_def_default();
-  wdef.features = features;
-  if (tofu_mesh_build(&mdef, &s.mesh) != TOFU_OK || tofu_world_create(s.mesh, &wdef, &s.world) != TOFU_OK) {
-    std::fprintf(stderr, "setup failed: %s\n", tofu_last_error());
+void set_counters(benchmark::State& state, const tofu_mesh* mesh, uint32_t substeps, size_t world_bytes) {
+  const tofu_mesh_info mi = info(mesh);
+  const double it = double(state.iterations());
+  state.counters["ticks/s"] = benchmark::Counter(it, benchmark::Counter::kIsRate);
+  state.counters["x paper"] = benchmark::Counter(it / kPaperTicksPerSecond, benchmark::Counter::kIsRate);
+  state.counters["ns/spring"] = benchmark::Counter(it * double(mi.spring_count) * substeps * 1e-9,
+                                                   benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["springs"] = double(mi.spring_count);
+  state.counters["nodes"] = double(mi.node_count);
+  state.counters["substeps"] = double(substeps);
+  if (world_bytes) state.counters["world_bytes"] = double(world_bytes);
+}
+
+void fill_report_counters(benchmark::State& state, const tofu_world* w, double contacts_sum, size_t cut_before) {
+  tofu_step_report r{};
+  r.struct_size = sizeof r;
+  tofu_world_get_report(w, &r);
+  state.counters["contacts"] = contacts_sum / double(state.iterations() ? state.iterations() : 1);
+  state.counters["cut"] = double(cut_before - r.springs_alive);
+}
+
+// The paper's cube press.
+void press(benchmark::State& state, uint32_t features, uint32_t substeps) {
+  const tofu_mesh* mesh = mesh_of(0);
+  if (!mesh) return state.SkipWithError("mesh build failed");
+  Press p;
+  // Down to 3 mm at 10 mm/s (this setup runs again for each of the
+  // harness's calibration rounds), then 200 ticks of the 1 mm/s press.
+  if (!make_press(mesh, world_def(mesh, features, substeps), 0.003, 1e-5, 200, &p))
+    return state.SkipWithError("setup failed");
+  WorldPtr guard{p.world};
+  tofu_step_report r{};
+  r.struct_size = sizeof r;
+  tofu_world_get_report(p.world, &r);
+  const size_t alive_before = r.springs_alive;
+  double contacts = 0;
+  for (auto _ : state) {
+    p.tick();
+    tofu_world_get_report(p.world, &r);
+    contacts += double(r.contact_count);
+  }
+  set_counters(state, mesh, substeps, tofu_world_memory_bytes(p.world));
+  fill_report_counters(state, p.world, contacts, alive_before);
+}
+
+// A block without a tool.
+void free_block(benchmark::State& state, int which, uint32_t features) {
+  const tofu_mesh* mesh = mesh_of(which);
+  if (!mesh) return state.SkipWithError("mesh build failed");
+  const tofu_world_def def = world_def(mesh, features);
+  WorldPtr w;
+  if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) return state.SkipWithError(tofu_last_error());
+  for (auto _ : state) tofu_world_step(w.w, 1);
+  set_counters(state, mesh, 1, tofu_world_memory_bytes(w.w));
+}
+
+void reference(benchmark::State& state, int which) {
+  const tofu_mesh* mesh = mesh_of(which);
+  if (!mesh) return state.SkipWithError("mesh build failed");
+  const tofu_world_def def = world_def(mesh, kReferenceFeatures);
+  WorldPtr w;
+  if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) return state.SkipWithError(tofu_last_error());
+  ReferenceLoop ref(mesh, w.w);
+  for (auto _ : state) ref.step();
+  set_counters(state, mesh, 1, 0);
+}
+
+#ifdef TOFU_BENCH_HAVE_BULLET
+void bullet(benchmark::State& state, int which) {
+  const tofu_mesh* mesh = mesh_of(which);
+  if (!mesh) return state.SkipWithError("mesh build failed");
+  const tofu_world_def def = world_def(mesh, 0);
+  WorldPtr w;
+  if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) return state.SkipWithError(tofu_last_error());
+  BulletPeer peer(mesh, w.w);
+  for (auto _ : state) peer.step();
+  set_counters(state, mesh, 1, 0);
+}
+#endif
+
+// Same positions to 1e-9 m after 100 ticks, or the comparison is not fair.
+bool check_reference(int which) {
+  const tofu_mesh* mesh = mesh_of(which);
+  if (!mesh) return false;
+  const tofu_world_def def = world_def(mesh, kReferenceFeatures);
+  WorldPtr w;
+  if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) {
+    std::fprintf(stderr, "reference check: %s\n", tofu_last_error());
     return false;
   }
-  if (with_tool) {
-    const tofu_tool_def stick = tofu_tool_round_stick();
-    tofu_world_set_tool(s.world, &stick);
+  ReferenceLoop ref(mesh, w.w);
+  for (int t = 0; t < 100; ++t) {
+    if (tofu_world_step(w.w, 1) != TOFU_OK) {
+      std::fprintf(stderr, "reference check: tick %d failed: %s\n", t, tofu_last_error());
+      return false;
+    }
+    ref.step();
   }
-  return true;
+  tofu_step_report r{};
+  r.struct_size = sizeof r;
+  tofu_world_get_report(w.w, &r);
+  const double diff = ref.max_position_difference(tofu_world_positions(w.w));
+  const bool ok = diff <= 1e-9 && r.springs_alive == ref.alive_count();
+  std::printf("reference check (%s, %zu springs, 100 ticks, gravity + cutting): max |x_ref - x_tofu| = %.3g m, "
+              "springs alive %zu vs %zu: %s\n",
+              g_meshes[which].name, ref.spring_count(), diff, ref.alive_count(), r.springs_alive,
+              ok ? "ok" : "MISMATCH");
+  return ok;
 }
 
-void set_counters(benchmark::State& state, const Scene& s) {
-  tofu_mesh_info info{};
-  tofu_mesh_get_info(s.mesh, &info);
-  state.SetItemsProcessed(state.iterations());
-  state.counters["ticks/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["x paper"] =
-      benchmark::Counter(double(state.iterations()) / kPaperTicksPerSecond, benchmark::Counter::kIsRate);
-  state.counters["ns/spring"] = benchmark::Counter(double(state.iterations()) * double(info.spring_count),
-                                                   benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["springs"] = double(info.spring_count);
+std::string feature_name(uint32_t f) {
+  if (f == TOFU_FEATURE_ALL) return "all";
+  if (f == 0) return "none";
+  if (f == kReferenceFeatures) return "cutting";
+  if (f == kHapticFeatures) return "haptic";
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%x", f);
+  return b;
 }
 
-// The stick already 4 mm deep and still sinking at 1 mm/s.
-void BM_CubePress(benchmark::State& state) {
-  Scene s;
-  if (!make_cube(s, TOFU_FEATURE_ALL, true)) return state.SkipWithError("setup failed");
-  double pos[3] = {0, 0.031, 0};
-  uint32_t t = 0;
-  auto advance = [&] {
-    pos[1] = 0.031 - 1e-6 * (t++ % 25000);
-    tofu_world_set_tool_pose(s.world, pos, nullptr);
-    tofu_world_step(s.world, 1);
-  };
-  for (int i = 0; i < 5000; ++i) advance();
-  for (auto _ : state) advance();
-  set_counters(state, s);
+void register_all() {
+  using benchmark::RegisterBenchmark;
+  // The cube press: all on, all off, ten substeps, haptic features.
+  const struct {
+    uint32_t features, substeps;
+  } presses[] = {{TOFU_FEATURE_ALL, 1}, {0, 1}, {kHapticFeatures, 1}, {TOFU_FEATURE_ALL, 10}};
+  for (const auto& p : presses) {
+    std::string name = "press/cube/" + feature_name(p.features);
+    if (p.substeps > 1) name += "/substeps:" + std::to_string(p.substeps);
+    RegisterBenchmark(name.c_str(), press, p.features, p.substeps)->Unit(benchmark::kMicrosecond)->MinTime(0.3);
+  }
+  for (int which = 0; which < 4; ++which) {
+    const std::string m = g_meshes[which].name;
+    const double min_time = which == 3 ? 1.0 : 0.3;
+    const benchmark::TimeUnit unit = which >= 2 ? benchmark::kMillisecond : benchmark::kMicrosecond;
+    for (uint32_t f : {uint32_t(TOFU_FEATURE_ALL), uint32_t(0), kReferenceFeatures})
+      RegisterBenchmark(("free/" + m + "/" + feature_name(f)).c_str(), free_block, which, f)
+          ->Unit(unit)->MinTime(min_time);
+    RegisterBenchmark(("reference/" + m).c_str(), reference, which)->Unit(unit)->MinTime(min_time);
+#ifdef TOFU_BENCH_HAVE_BULLET
+    RegisterBenchmark(("bullet/" + m).c_str(), bullet, which)->Unit(unit)->MinTime(min_time);
+#endif
+  }
 }
-BENCHMARK(BM_CubePress)->Unit(benchmark::kMicrosecond);
-
-// The cube settling on the ground, no tool.
-void BM_FreeBlock(benchmark::State& state) {
-  Scene s;
-  if (!make_cube(s, uint32_t(state.range(0)), false)) return state.SkipWithError("setup failed");
-  for (auto _ : state) tofu_world_step(s.world, 1);
-  set_counters(state, s);
-}
-BENCHMARK(BM_FreeBlock)->Arg(TOFU_FEATURE_ALL)->Arg(0)->ArgName("features")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  std::printf("libtofu %u\n", tofu_version());
+#ifdef TOFU_BENCH_HAVE_BULLET
+  std::printf("peer: Bullet %s soft body\n", tofu_bench::BulletPeer::version());
+#else
+  std::printf("peer: Bullet not found at configure time (install libbullet-dev): bullet/* runs skipped\n");
+#endif
+  if (!check_reference(0) || !check_reference(1)) {
+    std::fprintf(stderr, "the reference loop and libtofu disagree: the ratios would compare different work\n");
+    return 1;
+  }
+  std::fflush(stdout);
+  register_all();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  for (MeshEntry& e : g_meshes) tofu_mesh_destroy(e.mesh);
+  return 0;
+}

@@ -1,0 +1,500 @@
+#!/usr/bin/env python3
+"""The table of issue 7 from the three bench programs' output (standard library only).
+
+    report.py --bench bench.json --capacity capacity.jsonl --memory peak_memory.json
+              [--meta meta.json] [--svg docs/figures/ns_per_spring.svg]
+              [--doc docs/performance.md]
+
+Prints the whole table (markdown) on stdout; with --svg draws ns per spring
+against mesh size; with --doc replaces the part of the document between
+<!-- BEGIN GENERATED --> and <!-- END GENERATED --> with the same table.
+bench/run_all.sh runs the programs and then this.
+"""
+import argparse
+import json
+import math
+import re
+import sys
+
+PAPER_HZ = 350.0
+MESHES = ["cube", "box10k", "box100k", "box1M"]
+TARGETS = {
+    "press_ticks_per_s": 100_000.0,
+    "vs_reference": 3.0,
+    "vs_bullet": 10.0,
+    "flatness": 2.0,
+    "capacity_springs": 500_000,
+}
+
+
+# ----------------------------------------------------------------- input
+
+
+def load_bench(path):
+    """name -> {cpu_ns, real_ns, counters...}: the median when repeated, else the run."""
+    with open(path) as f:
+        data = json.load(f)
+    unit = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+    runs, medians = {}, {}
+    for b in data.get("benchmarks", []):
+        name = re.sub(r"/(min_time|repeats|iterations):[^/]+", "", b.get("run_name", b["name"]))
+        if b.get("error_occurred"):
+            continue
+        row = dict(b)
+        row["cpu_ns"] = b["cpu_time"] * unit[b.get("time_unit", "ns")]
+        row["real_ns"] = b["real_time"] * unit[b.get("time_unit", "ns")]
+        if b.get("run_type") == "aggregate":
+            if b.get("aggregate_name") == "median":
+                medians[name] = row
+        else:
+            runs.setdefault(name, row)
+    runs.update(medians)
+    return runs, data.get("context", {})
+
+
+def load_jsonl(path):
+    rows = []
+    try:
+        with open(path) as f:
+            for line in f:
+                line = line.strip()
+                if line.startswith("{"):
+                    rows.append(json.loads(line))
+    except OSError:
+        pass
+    return rows
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
+# ----------------------------------------------------------------- format
+
+
+def fmt_int(n):
+    return f"{int(round(n)):,}"
+
+
+def fmt_num(x, digits=3):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "n/a"
+    if x == 0:
+        return "0"
+    mag = math.floor(math.log10(abs(x)))
+    if mag >= digits:
+        return fmt_int(x)
+    return f"{x:.{max(0, digits - 1 - mag)}f}"
+
+
+def fmt_time(ns):
+    if ns is None:
+        return "n/a"
+    if ns >= 1e6:
+        return f"{ns / 1e6:.3g} ms"
+    if ns >= 1e3:
+        return f"{ns / 1e3:.3g} us"
+    return f"{ns:.3g} ns"
+
+
+def fmt_ratio(x):
+    return "n/a" if x is None else f"{x:.2f}x"
+
+
+def table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+# ----------------------------------------------------------------- report
+
+
+def run_order(name):
+    """The order tofu_bench registers its runs in (the JSON may be interleaved)."""
+    parts = name.split("/")
+    kinds = ["press", "free", "reference", "bullet"]
+    kind = kinds.index(parts[0]) if parts[0] in kinds else len(kinds)
+    mesh = MESHES.index(parts[1]) if len(parts) > 1 and parts[1] in MESHES else len(MESHES)
+    feats = ["all", "none", "cutting", "haptic"]
+    feat = feats.index(parts[2]) if len(parts) > 2 and parts[2] in feats else len(feats)
+    return (kind != 0, mesh, kind, feat, name)
+
+
+def build_report(bench, context, capacity, memory, meta):
+    def get(name):
+        return bench.get(name)
+
+    def cpu(name):
+        b = get(name)
+        return b["cpu_ns"] if b else None
+
+    def ratio(slow, fast):
+        s, f = cpu(slow), cpu(fast)
+        return s / f if s and f else None
+
+    lines = []
+    m = meta or {}
+    lines.append(
+        f"Measured {m.get('date', context.get('date', '?'))} on {m.get('cpu', '?')}, "
+        f"{m.get('cores', context.get('num_cpus', '?'))} cores, libtofu at `{m.get('git', '?')}`, "
+        f"load average {m.get('load', '?')} at the start (the machine was shared). Times are CPU "
+        f"time of the benchmark thread (one core); the ratios compare runs of the same process "
+        f"on the same mesh, their repetitions interleaved, which is what to trust when the machine is busy."
+    )
+    if m.get("command"):
+        lines.append(f"Regenerate with `{m['command']}`.")
+    lines.append("")
+
+    # --- ratios first
+    lines.append("### Ratios (same process, same mesh)")
+    lines.append("")
+    rows = []
+    for mesh in MESHES:
+        ref = ratio(f"reference/{mesh}", f"free/{mesh}/cutting")
+        bul = ratio(f"bullet/{mesh}", f"free/{mesh}/none")
+        springs = get(f"free/{mesh}/none") or get(f"free/{mesh}/cutting")
+        if not springs:
+            continue
+        tb = (1 / bul) if bul else None
+        rows.append(
+            [
+                mesh,
+                fmt_int(springs["springs"]),
+                fmt_ratio(ref),
+                fmt_ratio(bul),
+                fmt_num(tb) if tb else "n/a (no Bullet)",
+            ]
+        )
+    lines.append(
+        table(
+            ["mesh", "springs", "reference loop / libtofu", "Bullet / libtofu", "libtofu / Bullet (time per step)"],
+            rows,
+        )
+    )
+    lines.append("")
+    lines.append(
+        "Reference loop: the plain loop of `bench/reference_loop.cpp` against libtofu with the same "
+        "work (`free/<mesh>/cutting`: gravity and cutting, no ground, no tool; the two agree to 1e-9 m "
+        "after 100 ticks, checked at start-up). Bullet: `btSoftBody` with one position iteration and "
+        "no collisions against libtofu with every feature off (`free/<mesh>/none`: gravity only)."
+    )
+    lines.append("")
+    press = get("press/cube/all")
+    rows = []
+    for name in ["press/cube/all", "press/cube/haptic", "press/cube/none", "press/cube/all/substeps:10"]:
+        b = get(name)
+        if b:
+            rows.append([name, fmt_int(b["ticks/s"]), fmt_ratio(b["ticks/s"] / PAPER_HZ)])
+    lines.append(table(["cube press", "ticks/s", "x the paper's 350 Hz"], rows))
+    lines.append("")
+
+    # --- cost per spring across sizes
+    lines.append("### ns per spring per substep across mesh sizes (10k to 1M springs)")
+    lines.append("")
+    rows = []
+    boxes = ["box10k", "box100k", "box1M"]
+    for label, pattern in [
+        ("libtofu, all features", "free/{}/all"),
+        ("libtofu, no features", "free/{}/none"),
+        ("libtofu, cutting only", "free/{}/cutting"),
+        ("reference loop", "reference/{}"),
+        ("Bullet", "bullet/{}"),
+    ]:
+        vals = [get(pattern.format(m)) for m in boxes]
+        if not any(vals):
+            continue
+        nums = [v["ns/spring"] for v in vals if v]
+        rows.append([label] + [fmt_num(v["ns/spring"]) if v else "n/a" for v in vals] + [fmt_ratio(max(nums) / min(nums))])
+    lines.append(table(["", "10k", "100k", "1M", "max/min"], rows))
+    lines.append("")
+
+    # --- targets
+    lines.append("### The four targets of issue 7")
+    lines.append("")
+    trows = []
+    if press:
+        v = press["ticks/s"]
+        trows.append(
+            [
+                "cube press, one core: >= 100,000 ticks/s",
+                f"{fmt_int(v)} ticks/s ({fmt_time(press['cpu_ns'])} per tick, {fmt_ratio(v / PAPER_HZ)} the paper)",
+                "met" if v >= TARGETS["press_ticks_per_s"] else "not met",
+            ]
+        )
+    refs = [ratio(f"reference/{m}", f"free/{m}/cutting") for m in MESHES]
+    buls = [ratio(f"bullet/{m}", f"free/{m}/none") for m in MESHES]
+    refs_ok = [r for r in refs if r]
+    buls_ok = [r for r in buls if r]
+    if refs_ok:
+        trows.append(
+            [
+                ">= 3x faster per step than the reference loop",
+                f"{fmt_ratio(min(refs_ok))} to {fmt_ratio(max(refs_ok))} (cube {fmt_ratio(refs[0])})",
+                "met" if min(refs_ok) >= TARGETS["vs_reference"] else ("met on some meshes" if max(refs_ok) >= TARGETS["vs_reference"] else "not met"),
+            ]
+        )
+    trows.append(
+        [
+            ">= 10x faster per step than Bullet",
+            f"{fmt_ratio(min(buls_ok))} to {fmt_ratio(max(buls_ok))} (cube {fmt_ratio(buls[0])})" if buls_ok else "Bullet not built",
+            ("met" if min(buls_ok) >= TARGETS["vs_bullet"] else ("met on some meshes" if max(buls_ok) >= TARGETS["vs_bullet"] else "not met")) if buls_ok else "not measured",
+        ]
+    )
+    flat = {}
+    for feat in ["all", "none"]:
+        vals = [get(f"free/{m}/{feat}") for m in ["box10k", "box100k", "box1M"]]
+        vals = [v["ns/spring"] for v in vals if v]
+        if len(vals) == 3:
+            flat[feat] = (max(vals) / min(vals), vals)
+    if not flat:
+        trows.append(["ns/spring within 2x from 10k to 1M springs", "the three boxes were not all run", "not measured"])
+    else:
+        worst = max(r for r, _ in flat.values())
+        trows.append(
+            [
+                "ns/spring within 2x from 10k to 1M springs",
+                "; ".join(
+                    f"{feat}: {' / '.join(fmt_num(v) for v in vals)} ns, max/min {fmt_ratio(r)}"
+                    for feat, (r, vals) in flat.items()
+                ),
+                "met" if worst <= TARGETS["flatness"] else "not met",
+            ]
+        )
+    cap = [r for r in capacity if "largest_springs" in r]
+    sweep_rows = [r for r in capacity if "ticks_per_s" in r]
+    if cap:
+        c = cap[-1]
+        beyond = "" if c.get("fell_below") else " (the sweep ended before falling below 1 kHz)"
+        if c["largest_springs"]:
+            got = f"{fmt_int(c['largest_springs'])} springs ({fmt_int(c['largest_ticks_per_s'])} ticks/s){beyond}"
+        else:
+            s0 = sweep_rows[0] if sweep_rows else None
+            got = "none: the smallest box tried" + (
+                f" ({fmt_int(s0['springs'])} springs) ran at {fmt_int(s0['ticks_per_s'])} ticks/s" if s0 else "")
+        trows.append(
+            [
+                ">= 500k-spring box at 1 kHz, one substep",
+                got,
+                "met" if c["largest_springs"] >= TARGETS["capacity_springs"] else "not met",
+            ]
+        )
+    lines.append(table(["target", "measured", ""], trows))
+    lines.append("")
+
+    # --- all runs
+    lines.append("### Every run")
+    lines.append("")
+    rows = []
+    for name, b in sorted(bench.items(), key=lambda kv: run_order(kv[0])):
+        rows.append(
+            [
+                f"`{name}`",
+                fmt_int(b.get("springs", 0)),
+                fmt_time(b["cpu_ns"]),
+                fmt_time(b["real_ns"]),
+                fmt_num(b.get("ticks/s")),
+                fmt_num(b.get("ns/spring")),
+                fmt_int(b["world_bytes"]) if "world_bytes" in b else "",
+            ]
+        )
+    lines.append(
+        table(["run", "springs", "CPU per tick", "wall per tick", "ticks/s", "ns/spring/substep", "world bytes"], rows)
+    )
+    lines.append("")
+    lines.append(
+        "`press/cube/<f>`: the paper's cube (3 cm, 3.4 mm spacing) pressed by the round stick, 3 to 5 mm deep "
+        "and back at 1 mm/s. `free/<mesh>/<f>`: no tool; with `all` the block stands on the ground, otherwise "
+        "it falls freely. Features: `all` = every TOFU_FEATURE_*, `none` = 0, `cutting` = TOFU_FEATURE_CUTTING, "
+        "`haptic` = cutting + friction + ground. Boxes are cubes at the paper's spacing and density."
+    )
+    lines.append("")
+
+    # --- capacity sweep
+    sweep = [r for r in capacity if "ticks_per_s" in r]
+    if sweep:
+        lines.append("### Largest box at 1 kHz (one substep, haptic features, stick pressing)")
+        lines.append("")
+        rows = [
+            [
+                f"{r['edge'] * 100:.1f} cm",
+                fmt_int(r["nodes"]),
+                fmt_int(r["springs"]),
+                fmt_int(r["ticks_per_s"]),
+                fmt_int(r["wall_ticks_per_s"]) if "wall_ticks_per_s" in r else "",
+                fmt_num(r["ns_per_spring"]),
+                "yes" if r["ticks_per_s"] >= 1000 else "no",
+            ]
+            for r in sweep
+        ]
+        lines.append(table(["box edge", "nodes", "springs", "ticks/s (CPU)", "ticks/s (wall)", "ns/spring", ">= 1 kHz"], rows))
+        lines.append("")
+
+    # --- memory
+    lines.append("### Memory")
+    lines.append("")
+    rows = []
+    for mesh in MESHES:
+        for feat in ["all", "none"]:
+            b = get(f"free/{mesh}/{feat}")
+            if b and "world_bytes" in b:
+                rows.append(
+                    [
+                        f"{mesh}, {feat}",
+                        fmt_int(b["world_bytes"]),
+                        fmt_num(b["world_bytes"] / b["springs"]),
+                        fmt_num(b["world_bytes"] / b["nodes"]),
+                    ]
+                )
+    lines.append(table(["world", "bytes", "bytes per spring", "bytes per node"], rows))
+    lines.append("")
+    lines.append(
+        "World bytes are `tofu_world_memory_bytes` (the world's heap, not its mesh), divided by the spring "
+        "count and, separately, by the node count (both are the whole world over one count, not a split)."
+    )
+    lines.append("")
+    if memory:
+        mb = 1024.0
+        mp = memory["mesh_public_bytes"]
+        lines.append(
+            table(
+                [f"box of {fmt_int(memory['springs'])} springs (tofu_peak_memory)", "value"],
+                [
+                    ["nodes / springs / tets", f"{fmt_int(memory['nodes'])} / {fmt_int(memory['springs'])} / {fmt_int(memory['tets'])}"],
+                    ["mesh, public arrays (counts x array sizes)", f"{mp / 1e6:.1f} MB ({fmt_num(mp / memory['springs'])} B/spring)"],
+                    ["world (tofu_world_memory_bytes, all features)", f"{memory['world_bytes'] / 1e6:.1f} MB ({fmt_num(memory['world_bytes'] / memory['springs'])} B/spring, {fmt_num(memory['world_bytes'] / memory['nodes'])} B/node)"],
+                    ["resident growth from tofu_world_create + 100 ticks", f"{(memory['rss_after_100_ticks_kb'] - memory['rss_after_mesh_kb']) / mb:.0f} MiB (the world reserves room it may never touch, e.g. a contact slot per node)"],
+                    ["resident after mesh build / world / 100 ticks", f"{memory['rss_after_mesh_kb'] / mb:.0f} / {memory['rss_after_world_kb'] / mb:.0f} / {memory['rss_after_100_ticks_kb'] / mb:.0f} MiB"],
+                    ["peak during the mesh build (ru_maxrss)", f"{memory['peak_after_mesh_kb'] / mb:.0f} MiB"],
+                    ["peak of the whole run (ru_maxrss)", f"{memory['ru_maxrss_kb'] / mb:.0f} MiB"],
+                ],
+            )
+        )
+        lines.append("")
+    return "\n".join(lines)
+
+
+# ----------------------------------------------------------------- plot
+
+
+def svg_plot(bench, capacity, path):
+    """ns per spring against springs, log-log, one line per series."""
+    series = []
+
+    def add(label, color, names, dash=""):
+        pts = [(bench[n]["springs"], bench[n]["ns/spring"]) for n in names if n in bench]
+        if pts:
+            series.append((label, color, pts, dash))
+
+    add("libtofu, all features (free block)", "#1f77b4", [f"free/{m}/all" for m in MESHES])
+    add("libtofu, no features (free fall)", "#2ca02c", [f"free/{m}/none" for m in MESHES])
+    add("libtofu, cutting only (= reference work)", "#17becf", [f"free/{m}/cutting" for m in MESHES])
+    sweep = [(r["springs"], r["ns_per_spring"]) for r in capacity if "ticks_per_s" in r]
+    if sweep:
+        series.append(("libtofu, haptic press (capacity sweep)", "#9467bd", sweep, "2,3"))
+    add("plain reference loop", "#ff7f0e", [f"reference/{m}" for m in MESHES], "6,3")
+    add("Bullet btSoftBody", "#d62728", [f"bullet/{m}" for m in MESHES], "6,3")
+    if not series:
+        return
+    xs = [x for _, _, p, _ in series for x, _ in p]
+    ys = [y for _, _, p, _ in series for _, y in p]
+    x0, x1 = 10 ** math.floor(math.log10(min(xs))), 10 ** math.ceil(math.log10(max(xs)))
+    y0 = 10 ** math.floor(math.log10(min(ys)))
+    y1 = 10 ** math.ceil(math.log10(max(ys)))
+    if y1 / y0 < 100:
+        y1 = y0 * 100
+    W, H, L, R, T, B = 780, 470, 70, 45, 40, 60
+    pw, ph = W - L - R, H - T - B
+
+    def px(x):
+        return L + pw * (math.log10(x) - math.log10(x0)) / (math.log10(x1) - math.log10(x0))
+
+    def py(y):
+        return T + ph * (1 - (math.log10(y) - math.log10(y0)) / (math.log10(y1) - math.log10(y0)))
+
+    o = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" '
+        'font-family="sans-serif" font-size="12">',
+        f'<rect width="{W}" height="{H}" fill="white"/>',
+        f'<text x="{W / 2}" y="22" text-anchor="middle" font-size="14">libtofu: cost per spring per substep against mesh size</text>',
+    ]
+    d = x0
+    while d <= x1 * 1.0001:
+        for k in range(1, 10):
+            v = d * k
+            if v > x1 * 1.0001:
+                break
+            X = px(v)
+            o.append(f'<line x1="{X:.1f}" y1="{T}" x2="{X:.1f}" y2="{T + ph}" stroke="#{"ccc" if k == 1 else "eee"}"/>')
+        o.append(f'<text x="{px(d):.1f}" y="{T + ph + 18}" text-anchor="middle">{fmt_int(d)}</text>')
+        d *= 10
+    d = y0
+    while d <= y1 * 1.0001:
+        for k in range(1, 10):
+            v = d * k
+            if v > y1 * 1.0001:
+                break
+            Y = py(v)
+            o.append(f'<line x1="{L}" y1="{Y:.1f}" x2="{L + pw}" y2="{Y:.1f}" stroke="#{"ccc" if k == 1 else "eee"}"/>')
+            if k in (1, 2, 5):
+                o.append(f'<text x="{L - 6}" y="{Y + 4:.1f}" text-anchor="end">{fmt_num(v)}</text>')
+        d *= 10
+    o.append(f'<rect x="{L}" y="{T}" width="{pw}" height="{ph}" fill="none" stroke="#333"/>')
+    o.append(f'<text x="{L + pw / 2}" y="{H - 18}" text-anchor="middle">springs (log scale)</text>')
+    o.append(
+        f'<text x="16" y="{T + ph / 2}" text-anchor="middle" transform="rotate(-90 16 {T + ph / 2})">'
+        "ns per spring per substep (log scale)</text>"
+    )
+    for i, (label, color, pts, dash) in enumerate(series):
+        pts = sorted(pts)
+        path_d = " ".join(f"{'M' if j == 0 else 'L'}{px(x):.1f},{py(y):.1f}" for j, (x, y) in enumerate(pts))
+        extra = f' stroke-dasharray="{dash}"' if dash else ""
+        o.append(f'<path d="{path_d}" fill="none" stroke="{color}" stroke-width="2"{extra}/>')
+        for x, y in pts:
+            o.append(f'<circle cx="{px(x):.1f}" cy="{py(y):.1f}" r="3" fill="{color}"/>')
+        ly = T + 16 + 16 * i
+        o.append(f'<line x1="{L + 12}" y1="{ly - 4}" x2="{L + 36}" y2="{ly - 4}" stroke="{color}" stroke-width="2"{extra}/>')
+        o.append(f'<text x="{L + 42}" y="{ly}">{label}</text>')
+    o.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(o) + "\n")
+
+
+# ----------------------------------------------------------------- main
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bench", required=True)
+    ap.add_argument("--capacity", default="")
+    ap.add_argument("--memory", default="")
+    ap.add_argument("--meta", default="")
+    ap.add_argument("--svg", default="")
+    ap.add_argument("--doc", default="")
+    a = ap.parse_args()
+    bench, context = load_bench(a.bench)
+    capacity = load_jsonl(a.capacity) if a.capacity else []
+    memory = load_json(a.memory) if a.memory else {}
+    meta = load_json(a.meta) if a.meta else {}
+    text = build_report(bench, context, capacity, memory, meta)
+    print(text)
+    if a.svg:
+        svg_plot(bench, capacity, a.svg)
+    if a.doc:
+        with open(a.doc) as f:
+            doc = f.read()
+        begin, end = "<!-- BEGIN GENERATED -->", "<!-- END GENERATED -->"
+        i, j = doc.find(begin), doc.find(end)
+        if i < 0 or j < i:
+            sys.exit(f"{a.doc}: no {begin} ... {end} section to replace")
+        doc = doc[: i + len(begin)] + "\n" + text + "\n" + doc[j:]
+        with open(a.doc, "w") as f:
+            f.write(doc)
+
+
+if __name__ == "__main__":
+    main()
