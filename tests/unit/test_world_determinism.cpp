@@ -1,0 +1,118 @@
+// Determinism and a soak: the same scene, build and thread count give
+// bit-identical states, and a long run of random (seeded) tool motion with
+// every feature on stays finite, bounded and allocation-free.
+// TOFU_SOAK_TICKS=N lengthens the soak (CI: 3,000 ticks; one hour at 1 kHz:
+// TOFU_SOAK_TICKS=3600000).
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+
+#include "test_helpers.h"
+
+namespace {
+
+uint64_t fnv1a(uint64_t h, const void* data, size_t bytes) {
+  const unsigned char* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+uint64_t state_hash(const tofu_world* w, const tofu_mesh* m) {
+  tofu_mesh_info info{};
+  tofu_mesh_get_info(m, &info);
+  const size_t n3 = 3 * tofu_world_node_count(w);
+  uint64_t h = 1469598103934665603ull;
+  h = fnv1a(h, tofu_world_positions(w), n3 * sizeof(double));
+  h = fnv1a(h, tofu_world_velocities(w), n3 * sizeof(double));
+  h = fnv1a(h, tofu_world_spring_alive(w), info.spring_count);
+  return h;
+}
+
+// The stick wanders through and around the cube: a seeded random walk of
+// its tip and a slow tilt.
+struct Wander {
+  std::mt19937_64 rng;
+  double pos[3] = {0, 0.032, 0};
+  double angle = 0;
+  explicit Wander(uint64_t seed) : rng(seed) {}
+  void next(double* p, double* q) {
+    std::uniform_real_distribution<double> step(-2e-5, 2e-5);
+    pos[0] = std::clamp(pos[0] + step(rng), -0.02, 0.02);
+    pos[1] = std::clamp(pos[1] + step(rng) - 4e-6, -0.002, 0.04);
+    pos[2] = std::clamp(pos[2] + step(rng), -0.02, 0.02);
+    angle = std::clamp(angle + 0.02 * step(rng) / 2e-5 * 1e-2, -0.5, 0.5);
+    std::memcpy(p, pos, sizeof pos);
+    q[0] = std::cos(angle / 2), q[1] = std::sin(angle / 2), q[2] = 0, q[3] = 0;
+  }
+};
+
+uint64_t run_press(const tofu_mesh* mesh, tofu_integrator integrator, uint32_t ticks) {
+  tofu_world_def def = tofu_world_def_default();
+  def.integrator = integrator;
+  WorldPtr w = make_world(mesh, def);
+  const tofu_tool_def stick = tofu_tool_round_stick();
+  EXPECT_EQ(tofu_world_set_tool(w.get(), &stick), TOFU_OK);
+  Wander wander(42);
+  for (uint32_t t = 0; t < ticks; ++t) {
+    double p[3], q[4];
+    wander.next(p, q);
+    EXPECT_EQ(tofu_world_set_tool_pose(w.get(), p, q), TOFU_OK);
+    EXPECT_EQ(tofu_world_step(w.get(), 1), TOFU_OK) << tofu_last_error();
+  }
+  return state_hash(w.get(), mesh);
+}
+
+TEST(Determinism, SameSceneGivesBitIdenticalStates) {
+  tofu_mesh_def mdef = tofu_mesh_def_default();
+  mdef.size[0] = mdef.size[1] = mdef.size[2] = 0.015;
+  MeshPtr mesh = build_mesh(mdef);
+  for (tofu_integrator integrator : {TOFU_INTEGRATOR_EXPONENTIAL, TOFU_INTEGRATOR_SYMPLECTIC_EULER,
+                                     TOFU_INTEGRATOR_IMPLICIT_EULER, TOFU_INTEGRATOR_XPBD}) {
+    const uint64_t a = run_press(mesh.get(), integrator, 1500), b = run_press(mesh.get(), integrator, 1500);
+    EXPECT_EQ(a, b) << "integrator " << int(integrator);
+  }
+}
+
+TEST(Determinism, TwoMeshBuildsAreIdentical) {
+  const tofu_mesh_def mdef = tofu_mesh_def_default();
+  MeshPtr a = build_mesh(mdef), b = build_mesh(mdef);
+  tofu_mesh_info ia{}, ib{};
+  tofu_mesh_get_info(a.get(), &ia);
+  tofu_mesh_get_info(b.get(), &ib);
+  ASSERT_EQ(ia.node_count, ib.node_count);
+  ASSERT_EQ(ia.spring_count, ib.spring_count);
+  EXPECT_EQ(std::memcmp(tofu_mesh_rest_positions(a.get()), tofu_mesh_rest_positions(b.get()), 3 * ia.node_count * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(tofu_mesh_springs(a.get()), tofu_mesh_springs(b.get()), 2 * ia.spring_count * sizeof(uint32_t)), 0);
+}
+
+TEST(Soak, RandomToolMotionStaysFiniteBoundedAndAllocationFree) {
+  const char* env = std::getenv("TOFU_SOAK_TICKS");
+  const uint64_t ticks = env ? std::strtoull(env, nullptr, 10) : 3000;
+  MeshPtr mesh = build_mesh(tofu_mesh_def_default());
+  WorldPtr w = make_world(mesh.get(), tofu_world_def_default());
+  const tofu_tool_def stick = tofu_tool_square_stick();
+  ASSERT_EQ(tofu_world_set_tool(w.get(), &stick), TOFU_OK);
+  Wander wander(7);
+  const size_t n3 = 3 * tofu_world_node_count(w.get());
+  size_t memory = 0;
+  for (uint64_t t = 0; t < ticks; ++t) {
+    double p[3], q[4];
+    wander.next(p, q);
+    ASSERT_EQ(tofu_world_set_tool_pose(w.get(), p, q), TOFU_OK);
+    ASSERT_EQ(tofu_world_step(w.get(), 1), TOFU_OK) << "tick " << t << ": " << tofu_last_error();
+    const tofu_step_report r = report_of(w.get());
+    ASSERT_TRUE(std::isfinite(r.kinetic_energy) && std::isfinite(r.potential_energy)) << t;
+    ASSERT_LT(r.kinetic_energy, 1e-2) << "tick " << t;  // a 30 g cube at 0.8 m/s: far beyond any stick's doing
+    for (int d = 0; d < 3; ++d) ASSERT_TRUE(std::isfinite(r.tool_force_filtered[d])) << t;
+    if (t % 97 == 0) {
+      for (size_t i = 0; i < n3; ++i) ASSERT_TRUE(std::isfinite(tofu_world_positions(w.get())[i])) << t;
+    }
+    if (t == 500) memory = tofu_world_memory_bytes(w.get());
+    if (t > 500) {
+      ASSERT_EQ(tofu_world_memory_bytes(w.get()), memory) << "tick " << t;
+    }
+  }
+}
+
+}  // namespace
