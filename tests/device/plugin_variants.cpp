@@ -1,14 +1,21 @@
 // Small plugins for the loader and safety tests, one source built several
 // ways (TEST_PLUGIN_VARIANT):
 //   echo     - valid; read_state reports the last force received as the
-//              position (1 m per N), so a test sees what the host sent;
-//              "nan_pose_after": n makes every read after the n-th NaN
+//              position (1 m per N, plus "position_offset"), so a test sees
+//              what the host sent; "nan_pose_after": n makes every read
+//              after the n-th NaN; "stall_every": n with "stall_us": u
+//              makes every n-th read take u microseconds (a slow device, to
+//              force overruns); "report_min_gap": true puts the shortest
+//              wall-clock gap between two reads so far (s) in velocity[0]
+//              and the number of gaps under 0.25 ms in velocity[1]
 //   nosymbol - exports no entry point
 //   badabi   - ABI major 2
 //   small    - a table shorter than ABI 1.0's
 //   large    - a newer minor with extra fields appended (must be accepted)
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <thread>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -28,8 +35,14 @@ namespace {
 struct Echo {
   double max_force = 3.3;
   long nan_pose_after = -1;
+  long stall_every = 0, stall_us = 0;
+  bool report_min_gap = false;
+  double offset[3] = {0, 0, 0};
   long reads = 0;
   double force[3] = {0, 0, 0};
+  std::chrono::steady_clock::time_point last_read;
+  double min_gap = 0;
+  long short_gaps = 0;
   std::string error;
 };
 
@@ -40,6 +53,11 @@ tofu_status echo_create(const char* config, void** instance, char* error, size_t
     for (auto it = j.begin(); it != j.end(); ++it) {
       if (it.key() == "max_force") e->max_force = it.value().get<double>();
       else if (it.key() == "nan_pose_after") e->nan_pose_after = it.value().get<long>();
+      else if (it.key() == "stall_every") e->stall_every = it.value().get<long>();
+      else if (it.key() == "stall_us") e->stall_us = it.value().get<long>();
+      else if (it.key() == "report_min_gap") e->report_min_gap = it.value().get<bool>();
+      else if (it.key() == "position_offset")
+        for (int i = 0; i < 3; ++i) e->offset[i] = it.value().at(i).get<double>();
       else {
         std::snprintf(error, size, "unknown config key '%s'", it.key().c_str());
         delete e;
@@ -60,8 +78,21 @@ tofu_status echo_stop(void*) { return TOFU_OK; }
 
 tofu_status echo_read(void* p, tofu_device_state* out) {
   Echo* e = static_cast<Echo*>(p);
+  const auto now = std::chrono::steady_clock::now();
+  if (e->reads > 0) {
+    const double gap = std::chrono::duration<double>(now - e->last_read).count();
+    if (e->reads == 1 || gap < e->min_gap) e->min_gap = gap;
+    if (gap < 0.25e-3) ++e->short_gaps;
+  }
+  e->last_read = now;
   ++e->reads;
-  for (int i = 0; i < 3; ++i) out->position[i] = e->force[i];
+  if (e->stall_every > 0 && e->reads % e->stall_every == 0)
+    std::this_thread::sleep_for(std::chrono::microseconds(e->stall_us));
+  for (int i = 0; i < 3; ++i) out->position[i] = e->offset[i] + e->force[i];
+  if (e->report_min_gap) {
+    out->velocity[0] = e->min_gap;
+    out->velocity[1] = static_cast<double>(e->short_gaps);
+  }
   if (e->nan_pose_after >= 0 && e->reads > e->nan_pose_after)
     out->position[1] = std::numeric_limits<double>::quiet_NaN();
   out->orientation[0] = 1;

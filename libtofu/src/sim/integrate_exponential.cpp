@@ -46,11 +46,6 @@ void compute_exponential_constants(tofu_world& w) {
   }
 }
 
-// Compiled for AVX2 and for baseline x86-64, picked at load time: the
-// per-node sum of spring rows (node_force) is one 4-wide add per spring end.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
-#endif
 void integrate_exponential(tofu_world& w) {
   const size_t n = w.masses.size();
   double* x = w.positions.data();
