@@ -4,9 +4,27 @@ file(GLOB TOFU_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 file(GLOB TOFU_MESH_SOURCES CONFIGURE_DEPENDS src/mesh/*.cpp)
 file(GLOB TOFU_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
 file(GLOB TOFU_DEVICE_SOURCES CONFIGURE_DEPENDS src/device/*.cpp)
+# The optional parts: the real sources when found, else stubs returning
+# TOFU_E_UNSUPPORTED (src/unsupported/). Defaults are built either way.
+if(TOFU_HAVE_HDF5)
+  file(GLOB TOFU_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
+else()
+  set(TOFU_IO_SOURCES src/io/defaults.cpp src/unsupported/io.cpp)
+endif()
+if(TOFU_HAVE_OSMESA)
+  file(GLOB TOFU_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+else()
+  set(TOFU_RENDER_SOURCES src/render/defaults.cpp src/unsupported/render.cpp)
+endif()
+if(TOFU_HAVE_SCENE)
+  file(GLOB TOFU_SCENE_SOURCES CONFIGURE_DEPENDS src/scene/*.cpp)
+else()
+  set(TOFU_SCENE_SOURCES src/unsupported/scene.cpp)
+endif()
 
 add_library(tofu SHARED ${TOFU_CORE_SOURCES} ${TOFU_MESH_SOURCES} ${TOFU_SIM_SOURCES}
-                        ${TOFU_DEVICE_SOURCES})
+                        ${TOFU_DEVICE_SOURCES} ${TOFU_IO_SOURCES} ${TOFU_RENDER_SOURCES}
+                        ${TOFU_SCENE_SOURCES})
 add_library(tofu::tofu ALIAS tofu)
 set_target_properties(tofu PROPERTIES
   VERSION ${PROJECT_VERSION}
@@ -31,6 +49,14 @@ if(nlohmann_json_FOUND)
 endif()
 target_compile_definitions(tofu PRIVATE
   TOFU_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/tofu/plugins")
+if(TOFU_HAVE_HDF5)
+  target_link_libraries(tofu PRIVATE HDF5::HDF5)
+  target_compile_definitions(tofu PRIVATE TOFU_HAVE_HDF5=1)
+endif()
+if(TOFU_HAVE_OSMESA)
+  target_link_libraries(tofu PRIVATE PkgConfig::OSMESA PNG::PNG)
+  target_compile_definitions(tofu PRIVATE TOFU_HAVE_OSMESA=1)
+endif()
 if(TOFU_HAVE_CCD)
   target_link_libraries(tofu PRIVATE PkgConfig::CCD)
   target_compile_definitions(tofu PRIVATE TOFU_HAVE_CCD=1)

@@ -29,3 +29,12 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/device/CMakeLists.txt)
   add_subdirectory(device)
 endif()
+# The bindings' tests (issue 4): the C++ header; the C# one lives in bindings/swig.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/CMakeLists.txt)
+  add_subdirectory(cpp)
+endif()
+
+# Scenes, tofu-run, recordings, checkpoints and pictures (issue 5).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scene/CMakeLists.txt)
+  add_subdirectory(scene)
+endif()

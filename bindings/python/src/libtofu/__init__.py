@@ -1,0 +1,98 @@
+"""libtofu: real-time destruction of a soft, brittle object by a rigid stick.
+
+A thin Python face of the libtofu C library (every call goes through its C
+ABI; no physics is done here)::
+
+    import libtofu
+    mesh = libtofu.Mesh.box(size=(0.03, 0.03, 0.03), spacing=0.0034)
+    world = libtofu.World(mesh, time_step=1e-3)
+    world.tool = libtofu.Tool.round_stick()
+    world.set_tool_pose((0.0, 0.031, 0.0))
+    world.step(10)
+    print(world.report.tool_force_filtered, world.positions.shape)
+
+Arrays (``world.positions``, ``mesh.springs``, ...) are read-only numpy views
+on the library's memory. Errors are :class:`TofuError` subclasses carrying
+the library's sentence. See docs/python.md.
+"""
+
+import os as _os
+
+from ._errors import (
+    DeviceError,
+    InvalidArgument,
+    OutOfMemory,
+    ParseError,
+    PluginError,
+    StateError,
+    TofuError,
+    TofuIOError,
+    Unstable,
+    Unsupported,
+)
+
+# The device plugins shipped in this package (libtofu/plugins) are found after
+# any folder the user put on TOFU_PLUGIN_PATH.
+_PLUGIN_DIR = _os.path.join(_os.path.dirname(_os.path.abspath(__file__)), "plugins")
+if _os.path.isdir(_PLUGIN_DIR):
+    _path = [p for p in _os.environ.get("TOFU_PLUGIN_PATH", "").split(":") if p]
+    if _PLUGIN_DIR not in _path:
+        _os.environ["TOFU_PLUGIN_PATH"] = ":".join(_path + [_PLUGIN_DIR])
+
+from ._core import (  # noqa: E402
+    VERSION,
+    Device,
+    DeviceInfo,
+    DevicePlugin,
+    DeviceState,
+    DeviceStats,
+    Feature,
+    Integrator,
+    Material,
+    Mesh,
+    MeshInfo,
+    Report,
+    Runner,
+    RunnerStats,
+    Snapshot,
+    Tool,
+    ToolShape,
+    World,
+    __version__,
+    status_string,
+    version,
+)
+
+__all__ = [
+    "__version__",
+    "VERSION",
+    "version",
+    "status_string",
+    "Feature",
+    "Integrator",
+    "ToolShape",
+    "Mesh",
+    "MeshInfo",
+    "Material",
+    "Tool",
+    "World",
+    "Report",
+    "Device",
+    "DeviceState",
+    "DeviceInfo",
+    "DeviceStats",
+    "DevicePlugin",
+    "Runner",
+    "RunnerStats",
+    "Snapshot",
+    "TofuError",
+    "InvalidArgument",
+    "OutOfMemory",
+    "TofuIOError",
+    "ParseError",
+    "Unsupported",
+    "Unstable",
+    "DeviceError",
+    "PluginError",
+    "StateError",
+]

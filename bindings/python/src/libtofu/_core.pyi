@@ -1,0 +1,497 @@
+"""Type stubs of libtofu._core, the pybind11 module over libtofu's C ABI.
+
+Import the names from ``libtofu``, which re-exports them.
+"""
+
+import enum
+import os
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+VERSION: int
+
+Vec3 = Tuple[float, float, float]
+Quat = Tuple[float, float, float, float]
+ArrayLike = npt.ArrayLike
+PathLike = Union[str, bytes, "os.PathLike[str]", "os.PathLike[bytes]"]
+
+def version() -> int:
+    """MAJOR*10000 + MINOR*100 + PATCH of the loaded libtofu."""
+
+def status_string(status: int) -> str:
+    """The C name of a tofu_status code, e.g. status_string(-1) == 'TOFU_E_INVALID_ARGUMENT'."""
+
+class Feature(enum.IntFlag):
+    """Parts of the tick a world may switch off (World(features=Feature.ALL & ~Feature.GROUND))."""
+
+    CUTTING = 1
+    FRICTION = 2
+    GROUND = 4
+    ENERGY = 8
+    RENDER_GEOMETRY = 16
+    ALL = 31
+
+class Integrator(enum.IntEnum):
+    """Time integration of a world: EXPONENTIAL is the paper's eqs 3-4."""
+
+    EXPONENTIAL = 0
+    SYMPLECTIC_EULER = 1
+    IMPLICIT_EULER = 2
+    XPBD = 3
+
+class ToolShape(enum.IntEnum):
+    """Shape of a Tool."""
+
+    CYLINDER = 0
+    BOX = 1
+    SPHERE = 2
+    CONVEX_HULL = 3
+
+class MeshInfo:
+    """Counts and edge statistics of a Mesh (read-only)."""
+
+    @property
+    def node_count(self) -> int: ...
+    @property
+    def surface_node_count(self) -> int: ...
+    @property
+    def spring_count(self) -> int: ...
+    @property
+    def tet_count(self) -> int: ...
+    @property
+    def edge_length_min(self) -> float:
+        """m"""
+    @property
+    def edge_length_mean(self) -> float:
+        """m"""
+    @property
+    def edge_length_max(self) -> float:
+        """m"""
+    @property
+    def volume(self) -> float:
+        """m^3, the sum of the tet volumes"""
+
+class Mesh:
+    """An immutable tetrahedral spring network, shared by any number of Worlds.
+
+    The array properties are read-only numpy views on the library's memory
+    that keep the mesh alive.
+    """
+
+    @staticmethod
+    def box(
+        size: Sequence[float] = (0.03, 0.03, 0.03),
+        spacing: float = 0.0034,
+        *,
+        origin: Sequence[float] = (0.0, 0.0, 0.0),
+        snap_distance: float = 0.0,
+        relax_iterations: int = 40,
+        min_tet_quality: float = 0.05,
+    ) -> "Mesh":
+        """A box of full extents `size` (m), bottom centre at `origin`, FCC lattice at `spacing` (m).
+
+        The default is the paper's 3 cm cube at 3.4 mm. snap_distance 0 means spacing / 2.
+        """
+    @staticmethod
+    def sphere(
+        radius: float = 0.02,
+        spacing: float = 0.0034,
+        *,
+        origin: Sequence[float] = (0.0, 0.0, 0.0),
+        snap_distance: float = 0.0,
+        relax_iterations: int = 40,
+        min_tet_quality: float = 0.05,
+    ) -> "Mesh":
+        """A sphere of `radius` (m) resting with its bottom at `origin`."""
+    @staticmethod
+    def cylinder(
+        radius: float = 0.02,
+        height: float = 0.03,
+        spacing: float = 0.0034,
+        *,
+        origin: Sequence[float] = (0.0, 0.0, 0.0),
+        snap_distance: float = 0.0,
+        relax_iterations: int = 40,
+        min_tet_quality: float = 0.05,
+    ) -> "Mesh":
+        """An upright cylinder (axis along +Y) with the centre of its bottom at `origin`."""
+    @staticmethod
+    def from_file(
+        path: PathLike,
+        spacing: float = 0.0034,
+        *,
+        origin: Sequence[float] = (0.0, 0.0, 0.0),
+        place_on_ground: bool = True,
+        snap_distance: float = 0.0,
+        relax_iterations: int = 40,
+        min_tet_quality: float = 0.05,
+    ) -> "Mesh":
+        """The shape of a closed triangle surface from a .obj or .stl file (raises TofuIOError, ParseError)."""
+    @staticmethod
+    def from_triangles(
+        vertices: ArrayLike,
+        triangles: ArrayLike,
+        spacing: float = 0.0034,
+        *,
+        origin: Sequence[float] = (0.0, 0.0, 0.0),
+        place_on_ground: bool = True,
+        snap_distance: float = 0.0,
+        relax_iterations: int = 40,
+        min_tet_quality: float = 0.05,
+    ) -> "Mesh":
+        """The shape of a closed triangle surface: vertices (n, 3), triangles (t, 3)."""
+    @staticmethod
+    def from_tets(nodes: ArrayLike, tets: ArrayLike) -> "Mesh":
+        """Import a tetrahedral mesh: nodes (n, 3) in m, tets (t, 4) positively oriented node indices."""
+    @staticmethod
+    def from_springs(nodes: ArrayLike, springs: ArrayLike) -> "Mesh":
+        """A bare spring network: nodes (n, 3), springs (s, 2); masses spread by rest length."""
+    @property
+    def info(self) -> MeshInfo: ...
+    @property
+    def node_count(self) -> int: ...
+    @property
+    def spring_count(self) -> int: ...
+    @property
+    def tet_count(self) -> int: ...
+    @property
+    def rest_positions(self) -> npt.NDArray[np.float64]:
+        """(n, 3) float64, m: the nodes at rest (read-only view)."""
+    @property
+    def springs(self) -> npt.NDArray[np.uint32]:
+        """(s, 2) uint32: the node indices of each spring (read-only view)."""
+    @property
+    def rest_lengths(self) -> npt.NDArray[np.float64]:
+        """(s,) float64, m: l0 of each spring (read-only view)."""
+    @property
+    def tets(self) -> npt.NDArray[np.uint32]:
+        """(t, 4) uint32 (read-only view)."""
+    @property
+    def tet_springs(self) -> npt.NDArray[np.uint32]:
+        """(t, 6) uint32: spring of tet edges (0,1) (0,2) (0,3) (1,2) (1,3) (2,3) (read-only view)."""
+    @property
+    def surface_flags(self) -> npt.NDArray[np.uint8]:
+        """(n,) uint8: 1 for a surface node (read-only view)."""
+
+class Material:
+    """Material of a world (Table 1 of the paper by default); copied into the World."""
+
+    total_mass: float
+    spring_k: float
+    damping_alpha: float
+    stretch_limit: float
+    friction_static: float
+    friction_dynamic: float
+    def __init__(
+        self,
+        *,
+        total_mass: float = 0.030,
+        spring_k: float = 30.0,
+        damping_alpha: float = 30.0,
+        stretch_limit: float = 1.3,
+        friction_static: float = 3.0,
+        friction_dynamic: float = 1.5,
+    ) -> None: ...
+
+class Tool:
+    """A convex rigid tool: axis along +Y, tip at the origin of its local frame."""
+
+    @staticmethod
+    def round_stick() -> "Tool":
+        """8 mm diameter, 50 mm long."""
+    @staticmethod
+    def square_stick() -> "Tool":
+        """6 x 6 mm, 50 mm long."""
+    @staticmethod
+    def diagonal_stick() -> "Tool":
+        """3 x 10 mm, 50 mm long."""
+    @staticmethod
+    def cylinder(radius: float, length: float) -> "Tool": ...
+    @staticmethod
+    def box(width: float, depth: float, length: float) -> "Tool": ...
+    @staticmethod
+    def sphere(radius: float) -> "Tool":
+        """Centre at (0, radius, 0)."""
+    @staticmethod
+    def convex_hull(points: ArrayLike) -> "Tool":
+        """The convex hull of points (n, 3), local frame (needs libccd)."""
+    @property
+    def shape(self) -> ToolShape: ...
+    @property
+    def radius(self) -> float: ...
+    @property
+    def width(self) -> float: ...
+    @property
+    def depth(self) -> float: ...
+    @property
+    def length(self) -> float: ...
+    @property
+    def points(self) -> Optional[npt.NDArray[np.float64]]: ...
+
+class Report:
+    """What the last tick produced (read-only)."""
+
+    @property
+    def time(self) -> float:
+        """s, simulated"""
+    @property
+    def tick(self) -> int: ...
+    @property
+    def tool_force(self) -> Vec3:
+        """N, eq 6: the force the object exerts on the tool this tick (pressed down: +Y)."""
+    @property
+    def tool_force_filtered(self) -> Vec3:
+        """N, eq 7: the mean over the filter window; what a device renders."""
+    @property
+    def contact_count(self) -> int: ...
+    @property
+    def ground_contact_count(self) -> int: ...
+    @property
+    def springs_cut_last_tick(self) -> int: ...
+    @property
+    def springs_alive(self) -> int: ...
+    @property
+    def kinetic_energy(self) -> float: ...
+    @property
+    def potential_energy(self) -> float: ...
+    def as_dict(self) -> Dict[str, Any]: ...
+
+class World:
+    """The mutable state of one simulation on a Mesh (which it keeps alive).
+
+    positions, velocities, masses, damping and spring_alive are read-only
+    numpy views on the live state that keep the world alive.
+    """
+
+    def __init__(
+        self,
+        mesh: Mesh,
+        *,
+        time_step: float = 1e-3,
+        substeps: int = 1,
+        material: Optional[Material] = None,
+        integrator: int = Integrator.EXPONENTIAL,
+        gravity: Sequence[float] = (0.0, -9.81, 0.0),
+        ground_height: float = 0.0,
+        force_filter_window: int = 5,
+        features: int = Feature.ALL,
+        solver_iterations: int = 0,
+        solver_tolerance: float = 0.0,
+    ) -> None: ...
+    @property
+    def mesh(self) -> Mesh: ...
+    @property
+    def tool(self) -> Optional[Tool]: ...
+    @tool.setter
+    def tool(self, tool: Optional[Tool]) -> None: ...
+    def set_tool_pose(self, position: ArrayLike, orientation: Optional[ArrayLike] = None) -> None:
+        """Target pose for the next tick: tip position (m), unit quaternion (w, x, y, z) or None."""
+    @property
+    def tool_pose(self) -> Tuple[Vec3, Quat]: ...
+    def step(self, ticks: int = 1) -> None:
+        """Advance `ticks` ticks; releases the GIL, answers Ctrl-C between chunks of ticks."""
+    @property
+    def report(self) -> Report: ...
+    @property
+    def node_count(self) -> int: ...
+    @property
+    def spring_count(self) -> int: ...
+    @property
+    def memory_bytes(self) -> int: ...
+    @property
+    def positions(self) -> npt.NDArray[np.float64]:
+        """(n, 3) m, read-only live view."""
+    @property
+    def velocities(self) -> npt.NDArray[np.float64]:
+        """(n, 3) m/s, read-only live view."""
+    @property
+    def masses(self) -> npt.NDArray[np.float64]:
+        """(n,) kg."""
+    @property
+    def damping(self) -> npt.NDArray[np.float64]:
+        """(n,) c_i of eq 2."""
+    @property
+    def spring_alive(self) -> npt.NDArray[np.uint8]:
+        """(s,) 0 for a cut spring, read-only live view."""
+    def set_state(self, positions: Optional[ArrayLike] = None, velocities: Optional[ArrayLike] = None) -> None:
+        """Overwrite positions and/or velocities ((node_count, 3) array-likes of finite reals)."""
+    @property
+    def time_step(self) -> float: ...
+    @property
+    def integrator(self) -> Integrator: ...
+    def stable_time_step(self) -> float:
+        """Largest stable tau (s) for the integrator and current springs (inf if unconditionally stable)."""
+    def fragment_count(self) -> int:
+        """Connected groups of nodes over alive springs."""
+    def surface(self) -> Dict[str, Any]:
+        """Copies of the visible surface: vertices, triangles, triangle_flags, triangle_tets, counts."""
+    @property
+    def substeps(self) -> int: ...
+    @property
+    def material(self) -> Material: ...
+    @property
+    def gravity(self) -> Vec3: ...
+    @property
+    def ground_height(self) -> float: ...
+    @property
+    def features(self) -> Feature: ...
+
+class DeviceState:
+    @property
+    def position(self) -> Vec3: ...
+    @property
+    def orientation(self) -> Quat: ...
+    @property
+    def velocity(self) -> Vec3: ...
+    @property
+    def buttons(self) -> int: ...
+    @property
+    def timestamp(self) -> float: ...
+
+class DeviceInfo:
+    @property
+    def max_force(self) -> float: ...
+    @property
+    def workspace_min(self) -> Vec3: ...
+    @property
+    def workspace_max(self) -> Vec3: ...
+    @property
+    def nominal_rate(self) -> float: ...
+
+class DeviceStats:
+    @property
+    def reads(self) -> int: ...
+    @property
+    def writes(self) -> int: ...
+    @property
+    def clamped_forces(self) -> int: ...
+    @property
+    def rate_limited_forces(self) -> int: ...
+    @property
+    def nonfinite_forces(self) -> int: ...
+    @property
+    def rejected_poses(self) -> int: ...
+    @property
+    def device_errors(self) -> int: ...
+    @property
+    def last_force_sent(self) -> Vec3: ...
+
+class DevicePlugin:
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def path(self) -> str: ...
+    @property
+    def abi_version(self) -> int: ...
+
+class Device:
+    """A haptic device from a plugin; a context manager that closes it."""
+
+    @staticmethod
+    def open(name: str, config: Union[None, str, Mapping[str, Any]] = None) -> "Device":
+        """Open plugin `name` (TOFU_PLUGIN_PATH, then the package's plugins) with a dict or JSON config."""
+    @staticmethod
+    def list() -> List[DevicePlugin]: ...
+    def start(self) -> None: ...
+    def stop(self) -> None: ...
+    def read_state(self) -> DeviceState: ...
+    def write_force(self, force: ArrayLike) -> None: ...
+    def set_force_rate_limit(self, max_step: float) -> None: ...
+    @property
+    def info(self) -> DeviceInfo: ...
+    @property
+    def stats(self) -> DeviceStats: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def closed(self) -> bool: ...
+    def close(self) -> None: ...
+    def __enter__(self) -> "Device": ...
+    def __exit__(self, *args: Any) -> None: ...
+
+class RunnerStats:
+    @property
+    def ticks(self) -> int: ...
+    @property
+    def overruns(self) -> int: ...
+    @property
+    def missed_periods(self) -> int: ...
+    @property
+    def device_errors(self) -> int: ...
+    @property
+    def world_errors(self) -> int: ...
+    @property
+    def achieved_rate(self) -> float: ...
+    @property
+    def jitter_p50_us(self) -> float: ...
+    @property
+    def jitter_p99_us(self) -> float: ...
+    @property
+    def jitter_max_us(self) -> float: ...
+    @property
+    def tick_mean_us(self) -> float: ...
+    @property
+    def tick_max_us(self) -> float: ...
+    @property
+    def realtime(self) -> bool: ...
+    @property
+    def running(self) -> bool: ...
+
+class Snapshot:
+    @property
+    def tick(self) -> int: ...
+    @property
+    def runner_tick(self) -> int: ...
+    @property
+    def tool_position(self) -> Vec3: ...
+    @property
+    def tool_orientation(self) -> Quat: ...
+    @property
+    def buttons(self) -> int: ...
+    @property
+    def force_sent(self) -> Vec3: ...
+    @property
+    def report(self) -> Report: ...
+    @property
+    def positions(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def spring_alive(self) -> Optional[npt.NDArray[np.uint8]]: ...
+    @property
+    def checksum(self) -> int: ...
+
+class Runner:
+    """Drives a World and a Device on a real-time servo thread; a context manager that starts/stops it."""
+
+    def __init__(
+        self,
+        world: World,
+        device: Device,
+        *,
+        period: float = 0.0,
+        realtime_priority: int = 80,
+        force_scale: float = 1.0,
+        start_device: bool = True,
+    ) -> None: ...
+    def start(self) -> None: ...
+    def stop(self) -> None: ...
+    def close(self) -> None: ...
+    @property
+    def running(self) -> bool: ...
+    @property
+    def world(self) -> World: ...
+    @property
+    def device(self) -> Device: ...
+    @property
+    def stats(self) -> RunnerStats: ...
+    @property
+    def last_error(self) -> str: ...
+    def snapshot(self, arrays: bool = True) -> Snapshot: ...
+    def __enter__(self) -> "Runner": ...
+    def __exit__(self, *args: Any) -> None: ...

@@ -1,0 +1,317 @@
+// Checkpoints (tofu_io.h): the whole mutable state of a world in one HDF5
+// file, read back bit for bit, so a resumed run equals the uninterrupted
+// one. Reads and writes the members of struct tofu_world (sim/world.h).
+//
+// Layout (format_version 1):
+//   /   attributes: tofu_format = "tofu-checkpoint", format_version,
+//       library_version, node/spring/tet counts, mesh_fingerprint, the
+//       world def (checked on load), force_history_count/head
+//   /positions (n,3) /velocities (n,3) /spring_alive (s) /hold (n)
+//   /force_history (window,3)
+//   /contacts/{node, body, hold, anchor (c,3), normal (c,3), slide_force (c,3)}
+//   /tool attributes: present, placed, pose and target (position, w x y z),
+//         bounds_min/max of the shape (to check the same tool is set)
+//   /report attributes: every field of tofu_step_report
+// Not saved: what the world recomputes (masses, damping, integrator
+// constants, cut thresholds, scratch, the visible surface). The implicit
+// Euler integrator's warm start is not saved either: a resumed implicit run
+// converges to the same tolerance but is not bit-identical.
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "io/h5.h"
+#include "sim/world.h"
+#include "tofu/tofu_io.h"
+
+using tofu::h5::Handle;
+using tofu::h5::raise;
+
+namespace {
+
+constexpr uint32_t kFormatVersion = 1;
+constexpr const char* kFormat = "tofu-checkpoint";
+
+uint64_t mesh_fingerprint(const tofu_mesh& m) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a over the bytes
+  const auto mix = [&h](const void* data, size_t bytes) {
+    const unsigned char* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  mix(m.rest_positions.data(), m.rest_positions.size() * sizeof(double));
+  mix(m.springs.data(), m.springs.size() * sizeof(uint32_t));
+  mix(m.tets.data(), m.tets.size() * sizeof(uint32_t));
+  return h;
+}
+
+// The def's fields as (name, value) pairs, written as attributes and
+// compared on load.
+struct DefField {
+  const char* name;
+  double value;
+};
+std::vector<DefField> def_fields(const tofu_world_def& d) {
+  return {{"def.material.total_mass", d.material.total_mass},
+          {"def.material.spring_k", d.material.spring_k},
+          {"def.material.damping_alpha", d.material.damping_alpha},
+          {"def.material.stretch_limit", d.material.stretch_limit},
+          {"def.material.friction_static", d.material.friction_static},
+          {"def.material.friction_dynamic", d.material.friction_dynamic},
+          {"def.time_step", d.time_step},
+          {"def.substeps", double(d.substeps)},
+          {"def.integrator", double(d.integrator)},
+          {"def.gravity[0]", d.gravity[0]},
+          {"def.gravity[1]", d.gravity[1]},
+          {"def.gravity[2]", d.gravity[2]},
+          {"def.ground_height", d.ground_height},
+          {"def.force_filter_window", double(d.force_filter_window)},
+          {"def.features", double(d.features)},
+          {"def.solver_iterations", double(d.solver_iterations)},
+          {"def.solver_tolerance", d.solver_tolerance}};
+}
+
+void write_pose(hid_t g, const char* prefix, const tofu::Pose& p) {
+  const double pos[3] = {p.position.x(), p.position.y(), p.position.z()};
+  const double q[4] = {p.orientation.w(), p.orientation.x(), p.orientation.y(), p.orientation.z()};
+  tofu::h5::write_attr<double>(g, (std::string(prefix) + "_position").c_str(), pos, 3);
+  tofu::h5::write_attr<double>(g, (std::string(prefix) + "_orientation").c_str(), q, 4);
+}
+tofu::Pose read_pose(hid_t g, const char* prefix, const std::string& file) {
+  double pos[3], q[4];
+  tofu::h5::read_attr<double>(g, (std::string(prefix) + "_position").c_str(), pos, 3, file);
+  tofu::h5::read_attr<double>(g, (std::string(prefix) + "_orientation").c_str(), q, 4, file);
+  tofu::Pose p;
+  p.position = Eigen::Vector3d(pos[0], pos[1], pos[2]);
+  p.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);  // stored normalised: no renormalising
+  return p;
+}
+
+void write_checkpoint(const tofu_world& w, const char* path) {
+  const tofu_mesh& m = *w.mesh;
+  Handle f = tofu::h5::file(H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  if (!f.ok()) raise(TOFU_E_IO, std::string("cannot create the checkpoint ") + path);
+  const hid_t root = f.get();
+  using tofu::h5::write_attr;
+  using tofu::h5::write_dataset;
+  tofu::h5::write_attr_string(root, "tofu_format", kFormat);
+  write_attr<uint32_t>(root, "format_version", kFormatVersion);
+  write_attr<uint32_t>(root, "library_version", tofu_version());
+  write_attr<uint64_t>(root, "node_count", m.node_count());
+  write_attr<uint64_t>(root, "spring_count", m.spring_count());
+  write_attr<uint64_t>(root, "tet_count", m.tet_count());
+  write_attr<uint64_t>(root, "mesh_fingerprint", mesh_fingerprint(m));
+  for (const DefField& d : def_fields(w.def)) write_attr<double>(root, d.name, d.value);
+  write_attr<uint32_t>(root, "force_history_count", w.force_history_count);
+  write_attr<uint32_t>(root, "force_history_head", w.force_history_head);
+
+  const hsize_t n = m.node_count(), s = m.spring_count();
+  write_dataset<double>(root, "positions", w.positions.data(), {n, 3});
+  write_dataset<double>(root, "velocities", w.velocities.data(), {n, 3});
+  write_dataset<uint8_t>(root, "spring_alive", w.spring_alive.data(), {s});
+  write_dataset<uint8_t>(root, "hold", w.hold.data(), {n});
+  write_dataset<double>(root, "force_history", w.force_history.data(), {w.force_history.size() / 3, 3});
+
+  {
+    Handle g = tofu::h5::group(H5Gcreate2(root, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    const size_t c = w.contacts.size();
+    std::vector<uint32_t> node(c);
+    std::vector<uint8_t> body(c), hold(c);
+    std::vector<double> anchor(3 * c), normal(3 * c), slide(3 * c);
+    for (size_t i = 0; i < c; ++i) {
+      const tofu::Contact& k = w.contacts[i];
+      node[i] = k.node;
+      body[i] = uint8_t(k.body);
+      hold[i] = uint8_t(k.hold);
+      for (int j = 0; j < 3; ++j) {
+        anchor[3 * i + j] = k.anchor[j];
+        normal[3 * i + j] = k.normal[j];
+        slide[3 * i + j] = k.slide_force[j];
+      }
+    }
+    write_dataset<uint32_t>(g.get(), "node", node.data(), {c});
+    write_dataset<uint8_t>(g.get(), "body", body.data(), {c});
+    write_dataset<uint8_t>(g.get(), "hold", hold.data(), {c});
+    write_dataset<double>(g.get(), "anchor", anchor.data(), {c, 3});
+    write_dataset<double>(g.get(), "normal", normal.data(), {c, 3});
+    write_dataset<double>(g.get(), "slide_force", slide.data(), {c, 3});
+  }
+  {
+    Handle g = tofu::h5::group(H5Gcreate2(root, "tool", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    const tofu::Tool& t = w.tool;
+    write_attr<uint32_t>(g.get(), "present", t.shape ? 1 : 0);
+    write_attr<uint32_t>(g.get(), "placed", t.placed ? 1 : 0);
+    write_pose(g.get(), "pose", t.pose);
+    write_pose(g.get(), "target", t.target);
+    double bmin[3] = {0, 0, 0}, bmax[3] = {0, 0, 0};
+    if (t.shape)
+      for (int j = 0; j < 3; ++j) bmin[j] = t.shape->bounds_min[j], bmax[j] = t.shape->bounds_max[j];
+    write_attr<double>(g.get(), "bounds_min", bmin, 3);
+    write_attr<double>(g.get(), "bounds_max", bmax, 3);
+  }
+  {
+    Handle g = tofu::h5::group(H5Gcreate2(root, "report", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    const tofu_step_report& r = w.report;
+    write_attr<double>(g.get(), "time", r.time);
+    write_attr<uint64_t>(g.get(), "tick", r.tick);
+    write_attr<double>(g.get(), "tool_force", r.tool_force, 3);
+    write_attr<double>(g.get(), "tool_force_filtered", r.tool_force_filtered, 3);
+    write_attr<uint64_t>(g.get(), "contact_count", r.contact_count);
+    write_attr<uint64_t>(g.get(), "ground_contact_count", r.ground_contact_count);
+    write_attr<uint64_t>(g.get(), "springs_cut_last_tick", r.springs_cut_last_tick);
+    write_attr<uint64_t>(g.get(), "springs_alive", r.springs_alive);
+    write_attr<double>(g.get(), "kinetic_energy", r.kinetic_energy);
+    write_attr<double>(g.get(), "potential_energy", r.potential_energy);
+  }
+  if (H5Fflush(root, H5F_SCOPE_GLOBAL) < 0) raise(TOFU_E_IO, std::string(path) + ": flush failed");
+}
+
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || a == b; }
+
+void read_checkpoint(tofu_world& w, const char* path) {
+  const std::string p = path;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec)) raise(TOFU_E_IO, p + ": no such file");
+  if (H5Fis_hdf5(path) <= 0) raise(TOFU_E_PARSE, p + ": not an HDF5 file (or truncated before its header)");
+  Handle f = tofu::h5::file(H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT));
+  if (!f.ok()) raise(TOFU_E_IO, p + ": HDF5 could not open it (truncated or damaged?)");
+  const hid_t root = f.get();
+  using tofu::h5::read_attr;
+  using tofu::h5::read_dataset;
+  if (tofu::h5::read_attr_string(root, "tofu_format", p) != kFormat)
+    raise(TOFU_E_PARSE, p + ": not a libtofu checkpoint (tofu_format is not \"" + kFormat + "\")");
+  const uint32_t version = read_attr<uint32_t>(root, "format_version", p);
+  if (version != kFormatVersion)
+    raise(TOFU_E_PARSE, p + ": checkpoint format version " + std::to_string(version) + ", this library reads " +
+                            std::to_string(kFormatVersion));
+  const tofu_mesh& m = *w.mesh;
+  const uint64_t n = m.node_count(), s = m.spring_count();
+  if (read_attr<uint64_t>(root, "node_count", p) != n || read_attr<uint64_t>(root, "spring_count", p) != s ||
+      read_attr<uint64_t>(root, "tet_count", p) != m.tet_count() ||
+      read_attr<uint64_t>(root, "mesh_fingerprint", p) != mesh_fingerprint(m))
+    raise(TOFU_E_STATE, p + ": saved from another mesh (counts or rest positions differ from this world's)");
+  for (const DefField& d : def_fields(w.def)) {
+    const double saved = read_attr<double>(root, d.name, p);
+    if (!same(saved, d.value)) {
+      char b[256];
+      std::snprintf(b, sizeof b, ": saved with %s = %.17g, this world has %.17g", d.name + 4, saved, d.value);
+      raise(TOFU_E_STATE, p + b);
+    }
+  }
+  const uint32_t window = w.def.force_filter_window;
+  const uint32_t fh_count = read_attr<uint32_t>(root, "force_history_count", p);
+  const uint32_t fh_head = read_attr<uint32_t>(root, "force_history_head", p);
+  if (fh_count > window || fh_head >= window) raise(TOFU_E_PARSE, p + ": force history counters out of range");
+
+  auto positions = read_dataset<double>(root, "positions", {n, 3}, p);
+  auto velocities = read_dataset<double>(root, "velocities", {n, 3}, p);
+  auto alive = read_dataset<uint8_t>(root, "spring_alive", {s}, p);
+  auto hold = read_dataset<uint8_t>(root, "hold", {n}, p);
+  auto history = read_dataset<double>(root, "force_history", {window, 3}, p);
+  for (size_t i = 0; i < positions.size(); ++i)
+    if (!std::isfinite(positions[i]) || !std::isfinite(velocities[i])) raise(TOFU_E_PARSE, p + ": non-finite state");
+  for (uint8_t a : alive)
+    if (a > 1) raise(TOFU_E_PARSE, p + ": spring_alive holds values other than 0 and 1");
+  for (uint8_t h : hold)
+    if (h > tofu::kSliding) raise(TOFU_E_PARSE, p + ": hold holds an unknown value");
+
+  std::vector<tofu::Contact> contacts;
+  {
+    if (H5Lexists(root, "contacts", H5P_DEFAULT) <= 0) raise(TOFU_E_PARSE, p + ": group /contacts is missing");
+    Handle g = tofu::h5::group(H5Gopen2(root, "contacts", H5P_DEFAULT));
+    std::vector<hsize_t> dims;
+    tofu::h5::open_checked(g.get(), "node", H5T_INTEGER, dims, {0}, p);
+    const hsize_t c = dims[0];
+    if (c > n) raise(TOFU_E_PARSE, p + ": more contacts than nodes");
+    auto node = read_dataset<uint32_t>(g.get(), "node", {c}, p);
+    auto body = read_dataset<uint8_t>(g.get(), "body", {c}, p);
+    auto chold = read_dataset<uint8_t>(g.get(), "hold", {c}, p);
+    auto anchor = read_dataset<double>(g.get(), "anchor", {c, 3}, p);
+    auto normal = read_dataset<double>(g.get(), "normal", {c, 3}, p);
+    auto slide = read_dataset<double>(g.get(), "slide_force", {c, 3}, p);
+    contacts.resize(c);
+    for (size_t i = 0; i < c; ++i) {
+      if (node[i] >= n || body[i] > tofu::kGround || chold[i] > tofu::kSliding)
+        raise(TOFU_E_PARSE, p + ": contact " + std::to_string(i) + " is out of range");
+      tofu::Contact& k = contacts[i];
+      k.node = node[i];
+      k.body = tofu::ContactBody(body[i]);
+      k.hold = tofu::NodeHold(chold[i]);
+      k.anchor = Eigen::Vector3d(anchor[3 * i], anchor[3 * i + 1], anchor[3 * i + 2]);
+      k.normal = Eigen::Vector3d(normal[3 * i], normal[3 * i + 1], normal[3 * i + 2]);
+      k.slide_force = Eigen::Vector3d(slide[3 * i], slide[3 * i + 1], slide[3 * i + 2]);
+    }
+  }
+  bool placed = false;
+  tofu::Pose pose, target;
+  {
+    if (H5Lexists(root, "tool", H5P_DEFAULT) <= 0) raise(TOFU_E_PARSE, p + ": group /tool is missing");
+    Handle g = tofu::h5::group(H5Gopen2(root, "tool", H5P_DEFAULT));
+    const bool present = read_attr<uint32_t>(g.get(), "present", p) != 0;
+    if (present != bool(w.tool.shape))
+      raise(TOFU_E_STATE, p + (present ? ": saved with a tool, this world has none (call tofu_world_set_tool first)"
+                                       : ": saved without a tool, this world has one"));
+    placed = read_attr<uint32_t>(g.get(), "placed", p) != 0;
+    pose = read_pose(g.get(), "pose", p);
+    target = read_pose(g.get(), "target", p);
+    double bmin[3], bmax[3];
+    read_attr<double>(g.get(), "bounds_min", bmin, 3, p);
+    read_attr<double>(g.get(), "bounds_max", bmax, 3, p);
+    if (present)
+      for (int j = 0; j < 3; ++j)
+        if (!same(bmin[j], w.tool.shape->bounds_min[j]) || !same(bmax[j], w.tool.shape->bounds_max[j]))
+          raise(TOFU_E_STATE, p + ": saved with another tool shape (its bounds differ from this world's tool)");
+  }
+  tofu_step_report r = w.report;
+  {
+    if (H5Lexists(root, "report", H5P_DEFAULT) <= 0) raise(TOFU_E_PARSE, p + ": group /report is missing");
+    Handle g = tofu::h5::group(H5Gopen2(root, "report", H5P_DEFAULT));
+    r.time = read_attr<double>(g.get(), "time", p);
+    r.tick = read_attr<uint64_t>(g.get(), "tick", p);
+    read_attr<double>(g.get(), "tool_force", r.tool_force, 3, p);
+    read_attr<double>(g.get(), "tool_force_filtered", r.tool_force_filtered, 3, p);
+    r.contact_count = size_t(read_attr<uint64_t>(g.get(), "contact_count", p));
+    r.ground_contact_count = size_t(read_attr<uint64_t>(g.get(), "ground_contact_count", p));
+    r.springs_cut_last_tick = size_t(read_attr<uint64_t>(g.get(), "springs_cut_last_tick", p));
+    r.springs_alive = size_t(read_attr<uint64_t>(g.get(), "springs_alive", p));
+    r.kinetic_energy = read_attr<double>(g.get(), "kinetic_energy", p);
+    r.potential_energy = read_attr<double>(g.get(), "potential_energy", p);
+  }
+  // Everything read and checked: now change the world (nothing can fail
+  // from here, and no array is reallocated: the sizes are the world's).
+  std::memcpy(w.positions.data(), positions.data(), positions.size() * sizeof(double));
+  std::memcpy(w.velocities.data(), velocities.data(), velocities.size() * sizeof(double));
+  std::memcpy(w.spring_alive.data(), alive.data(), alive.size());
+  std::memcpy(w.hold.data(), hold.data(), hold.size());
+  std::memcpy(w.force_history.data(), history.data(), history.size() * sizeof(double));
+  w.force_history_count = fh_count;
+  w.force_history_head = fh_head;
+  w.contacts.assign(contacts.begin(), contacts.end());  // capacity n was reserved at creation
+  w.tool.placed = placed;
+  w.tool.pose = pose;
+  w.tool.target = target;
+  w.report = r;
+}
+
+}  // namespace
+
+extern "C" tofu_status tofu_world_save(const tofu_world* w, const char* path) {
+  using tofu::fail;
+  if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  if (!path || !*path) return fail(TOFU_E_INVALID_ARGUMENT, "path is NULL or empty");
+  TOFU_H5_BEGIN
+  write_checkpoint(*w, path);
+  return TOFU_OK;
+  TOFU_H5_END
+}
+
+extern "C" tofu_status tofu_world_load(tofu_world* w, const char* path) {
+  using tofu::fail;
+  if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  if (!path || !*path) return fail(TOFU_E_INVALID_ARGUMENT, "path is NULL or empty");
+  TOFU_H5_BEGIN
+  read_checkpoint(*w, path);
+  return TOFU_OK;
+  TOFU_H5_END
+}

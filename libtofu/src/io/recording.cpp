@@ -1,0 +1,420 @@
+// HDF5 recordings (tofu_io.h): the mesh and parameters once, then frames at
+// a chosen rate into chunked, extendable, compressed datasets, flushed every
+// few frames; an XDMF sidecar for ParaView. And the reader.
+//
+// Layout (format_version 1):
+//   /                 attributes: tofu_format = "tofu-recording", format_version,
+//                     library_version, time_step, substeps, integrator,
+//                     total_mass, spring_k, damping_alpha, stretch_limit,
+//                     friction_static, friction_dynamic, gravity[3],
+//                     ground_height, force_filter_window, features, frame_rate
+//   /mesh/rest_positions (n, 3) f64   /mesh/springs (s, 2) u32
+//   /mesh/rest_lengths (s) f64        /mesh/tets (t, 4) u32
+//   /mesh/surface_flags (n) u8
+//   /frames/time (F) f64  tick (F) u64  positions (F, n, 3) f64
+//          spring_alive (F, s) u8  tool_position (F, 3)  tool_orientation (F, 4)
+//          force (F, 3)  force_filtered (F, 3)   (all f64 but tick, alive)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "io/h5.h"
+#include "sim/world.h"
+#include "tofu/tofu_io.h"
+
+using tofu::h5::Handle;
+using tofu::h5::raise;
+
+namespace {
+
+constexpr uint32_t kFormatVersion = 1;
+constexpr const char* kFormat = "tofu-recording";
+
+// One extendable dataset of frames: (F, inner...) with F unlimited.
+struct Series {
+  Handle d;
+  std::vector<hsize_t> inner;  // dimensions after the frame axis
+  hid_t mem_type = -1;
+
+  void create(hid_t group, const char* name, hid_t file_type, hid_t mtype, std::vector<hsize_t> inner_dims,
+              uint32_t compression) {
+    inner = std::move(inner_dims);
+    mem_type = mtype;
+    std::vector<hsize_t> dims{0}, max{H5S_UNLIMITED}, chunk;
+    size_t frame_size = 1;
+    for (hsize_t x : inner) dims.push_back(x), max.push_back(x), frame_size *= size_t(x);
+    // Chunks of about 64 KiB, at least one frame: small series batch many frames.
+    const hsize_t frames_per_chunk = std::max<hsize_t>(1, std::min<hsize_t>(1024, 65536 / (8 * frame_size)));
+    chunk.push_back(frames_per_chunk);
+    for (hsize_t x : inner) chunk.push_back(x == 0 ? 1 : x);
+    Handle sp = tofu::h5::space(H5Screate_simple(int(dims.size()), dims.data(), max.data()));
+    Handle dcpl = tofu::h5::plist(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.get(), int(chunk.size()), chunk.data());
+    if (compression > 0) {
+      H5Pset_shuffle(dcpl.get());
+      H5Pset_deflate(dcpl.get(), compression);
+    }
+    d = tofu::h5::dataset(H5Dcreate2(group, name, file_type, sp.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+    if (!d.ok()) raise(TOFU_E_IO, std::string("cannot create dataset /frames/") + name);
+  }
+
+  // Writes frame `index` (the dataset grows to index + 1 frames).
+  void append(hsize_t index, const void* data) {
+    std::vector<hsize_t> dims{index + 1}, start{index}, count{1};
+    for (hsize_t x : inner) dims.push_back(x), start.push_back(0), count.push_back(x);
+    if (H5Dset_extent(d.get(), dims.data()) < 0) raise(TOFU_E_IO, "cannot extend a frame dataset");
+    size_t total = 1;
+    for (hsize_t x : inner) total *= size_t(x);
+    if (total == 0) return;
+    Handle fs = tofu::h5::space(H5Dget_space(d.get()));
+    H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    Handle ms = tofu::h5::space(H5Screate_simple(int(count.size()), count.data(), nullptr));
+    if (H5Dwrite(d.get(), mem_type, ms.get(), fs.get(), H5P_DEFAULT, data) < 0)
+      raise(TOFU_E_IO, "cannot write a frame (disk full?)");
+  }
+};
+
+void write_parameters(hid_t root, const tofu_world_def& d, double rate) {
+  using tofu::h5::write_attr;
+  tofu::h5::write_attr_string(root, "tofu_format", kFormat);
+  write_attr<uint32_t>(root, "format_version", kFormatVersion);
+  write_attr<uint32_t>(root, "library_version", tofu_version());
+  write_attr<double>(root, "time_step", d.time_step);
+  write_attr<uint32_t>(root, "substeps", d.substeps);
+  write_attr<uint32_t>(root, "integrator", uint32_t(d.integrator));
+  write_attr<double>(root, "total_mass", d.material.total_mass);
+  write_attr<double>(root, "spring_k", d.material.spring_k);
+  write_attr<double>(root, "damping_alpha", d.material.damping_alpha);
+  write_attr<double>(root, "stretch_limit", d.material.stretch_limit);
+  write_attr<double>(root, "friction_static", d.material.friction_static);
+  write_attr<double>(root, "friction_dynamic", d.material.friction_dynamic);
+  write_attr<double>(root, "gravity", d.gravity, 3);
+  write_attr<double>(root, "ground_height", d.ground_height);
+  write_attr<uint32_t>(root, "force_filter_window", d.force_filter_window);
+  write_attr<uint32_t>(root, "features", d.features);
+  write_attr<double>(root, "frame_rate", rate);
+}
+
+}  // namespace
+
+struct tofu_recording {
+  std::string path;
+  Handle file;
+  Series time, tick, positions, alive, tool_position, tool_orientation, force, filtered;
+  size_t nodes = 0, springs = 0, tets = 0;
+  uint64_t frames = 0;
+  double rate = 0;
+  double next_time = 0;
+  uint32_t flush_every = 10, since_flush = 0;
+  bool xdmf = true;
+  std::vector<double> times;  // for the XDMF sidecar
+
+  void flush() {
+    if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) raise(TOFU_E_IO, path + ": flush failed");
+    since_flush = 0;
+  }
+
+  void write_xdmf() const {
+    const std::string h5name = std::filesystem::path(path).filename().string();
+    std::ofstream o(path + ".xmf");
+    o << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+         "<!-- libtofu recording: open this in ParaView (Xdmf3 reader) -->\n"
+         "<Xdmf Version=\"3.0\">\n <Domain>\n"
+         "  <Grid Name=\"tofu\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (uint64_t k = 0; k < frames; ++k) {
+      char t[64];
+      std::snprintf(t, sizeof t, "%.9g", times[k]);
+      o << "   <Grid Name=\"frame_" << k << "\" GridType=\"Uniform\">\n"
+        << "    <Time Value=\"" << t << "\"/>\n"
+        << "    <Topology TopologyType=\"Tetrahedron\" NumberOfElements=\"" << tets << "\">\n"
+        << "     <DataItem Dimensions=\"" << tets << " 4\" NumberType=\"UInt\" Precision=\"4\" Format=\"HDF\">"
+        << h5name << ":/mesh/tets</DataItem>\n    </Topology>\n"
+        << "    <Geometry GeometryType=\"XYZ\">\n"
+        << "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << nodes << " 3\" Type=\"HyperSlab\">\n"
+        << "      <DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 0 1 1 1 1 " << nodes << " 3</DataItem>\n"
+        << "      <DataItem Dimensions=\"" << frames << " " << nodes
+        << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5name
+        << ":/frames/positions</DataItem>\n     </DataItem>\n    </Geometry>\n"
+        << "    <Attribute Name=\"surface\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+        << "     <DataItem Dimensions=\"" << nodes << "\" NumberType=\"UChar\" Precision=\"1\" Format=\"HDF\">" << h5name
+        << ":/mesh/surface_flags</DataItem>\n    </Attribute>\n   </Grid>\n";
+    }
+    o << "  </Grid>\n </Domain>\n</Xdmf>\n";
+    if (!o) raise(TOFU_E_IO, path + ".xmf: cannot write the XDMF sidecar");
+  }
+};
+
+extern "C" tofu_status tofu_recording_create(const char* path, const tofu_world* w, const tofu_recording_def* def,
+                                             tofu_recording** out) {
+  using tofu::fail;
+  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  *out = nullptr;
+  if (!path || !*path) return fail(TOFU_E_INVALID_ARGUMENT, "path is NULL or empty");
+  if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  tofu_recording_def d = tofu_recording_def_default();
+  if (def) {
+    if (def->struct_size < sizeof(tofu_recording_def))
+      return fail(TOFU_E_INVALID_ARGUMENT, "def->struct_size is %u, expected %zu: start from tofu_recording_def_default()",
+                  def->struct_size, sizeof(tofu_recording_def));
+    d = *def;
+  }
+  if (!(std::isfinite(d.rate) && d.rate >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "rate must be >= 0 frames/s, got %g", d.rate);
+  if (d.compression > 9) return fail(TOFU_E_INVALID_ARGUMENT, "compression must be in [0, 9], got %u", d.compression);
+  if (d.flush_every < 1) return fail(TOFU_E_INVALID_ARGUMENT, "flush_every must be >= 1 frame");
+  TOFU_H5_BEGIN
+  auto r = std::make_unique<tofu_recording>();
+  r->path = path;
+  r->rate = d.rate;
+  r->flush_every = d.flush_every;
+  r->xdmf = d.write_xdmf != 0;
+  const tofu_mesh& m = *w->mesh;
+  r->nodes = m.node_count();
+  r->springs = m.spring_count();
+  r->tets = m.tet_count();
+  r->file = tofu::h5::file(H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  if (!r->file.ok()) return fail(TOFU_E_IO, "cannot create the recording %s", path);
+  const hid_t root = r->file.get();
+  write_parameters(root, w->def, d.rate);
+  {
+    Handle g = tofu::h5::group(H5Gcreate2(root, "mesh", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    using tofu::h5::write_dataset;
+    const hsize_t n = r->nodes, s = r->springs, t = r->tets;
+    write_dataset<double>(g.get(), "rest_positions", m.rest_positions.data(), {n, 3}, int(d.compression));
+    write_dataset<uint32_t>(g.get(), "springs", m.springs.data(), {s, 2}, int(d.compression));
+    write_dataset<double>(g.get(), "rest_lengths", m.rest_lengths.data(), {s}, int(d.compression));
+    write_dataset<uint32_t>(g.get(), "tets", m.tets.data(), {t, 4}, int(d.compression));
+    write_dataset<uint8_t>(g.get(), "surface_flags", m.surface_flags.data(), {n}, int(d.compression));
+  }
+  Handle f = tofu::h5::group(H5Gcreate2(root, "frames", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  const hid_t g = f.get();
+  const uint32_t c = d.compression;
+  r->time.create(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, c);
+  r->tick.create(g, "tick", H5T_STD_U64LE, H5T_NATIVE_UINT64, {}, c);
+  r->positions.create(g, "positions", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {r->nodes, 3}, c);
+  r->alive.create(g, "spring_alive", H5T_STD_U8LE, H5T_NATIVE_UINT8, {r->springs}, c);
+  r->tool_position.create(g, "tool_position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, c);
+  r->tool_orientation.create(g, "tool_orientation", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {4}, c);
+  r->force.create(g, "force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, c);
+  r->filtered.create(g, "force_filtered", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, c);
+  r->flush();
+  *out = r.release();
+  return TOFU_OK;
+  TOFU_H5_END
+}
+
+extern "C" tofu_status tofu_recording_add_frame(tofu_recording* r, const tofu_world* w, int force, int* written) {
+  using tofu::fail;
+  if (written) *written = 0;
+  if (!r) return fail(TOFU_E_INVALID_ARGUMENT, "recording is NULL");
+  if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  if (w->mesh->node_count() != r->nodes || w->mesh->spring_count() != r->springs)
+    return fail(TOFU_E_INVALID_ARGUMENT, "the world's mesh (%zu nodes, %zu springs) is not the recording's (%zu, %zu)",
+                w->mesh->node_count(), w->mesh->spring_count(), r->nodes, r->springs);
+  const tofu_step_report& rep = w->report;
+  const double t = rep.time;
+  const bool due = force || r->frames == 0 || r->rate <= 0 || t >= r->next_time - 1e-9 / std::max(r->rate, 1.0);
+  if (!due) return TOFU_OK;
+  TOFU_H5_BEGIN
+  const hsize_t k = r->frames;
+  double pos[3] = {0, 0, 0}, ori[4] = {1, 0, 0, 0};
+  if (w->tool.shape) {
+    for (int i = 0; i < 3; ++i) pos[i] = w->tool.pose.position[i];
+    ori[0] = w->tool.pose.orientation.w();
+    ori[1] = w->tool.pose.orientation.x();
+    ori[2] = w->tool.pose.orientation.y();
+    ori[3] = w->tool.pose.orientation.z();
+  }
+  const uint64_t tick = rep.tick;
+  r->time.append(k, &t);
+  r->tick.append(k, &tick);
+  r->positions.append(k, w->positions.data());
+  r->alive.append(k, w->spring_alive.data());
+  r->tool_position.append(k, pos);
+  r->tool_orientation.append(k, ori);
+  r->force.append(k, rep.tool_force);
+  r->filtered.append(k, rep.tool_force_filtered);
+  r->frames = k + 1;
+  r->times.push_back(t);
+  if (r->rate > 0) r->next_time = (std::floor(t * r->rate + 1e-6) + 1) / r->rate;
+  if (++r->since_flush >= r->flush_every) r->flush();
+  if (written) *written = 1;
+  return TOFU_OK;
+  TOFU_H5_END
+}
+
+extern "C" tofu_status tofu_recording_flush(tofu_recording* r) {
+  if (!r) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "recording is NULL");
+  TOFU_H5_BEGIN
+  r->flush();
+  return TOFU_OK;
+  TOFU_H5_END
+}
+
+extern "C" uint64_t tofu_recording_frame_count(const tofu_recording* r) { return r ? r->frames : 0; }
+
+extern "C" tofu_status tofu_recording_close(tofu_recording* r) {
+  if (!r) return TOFU_OK;
+  std::unique_ptr<tofu_recording> owned(r);
+  TOFU_H5_BEGIN
+  r->flush();
+  if (r->xdmf) r->write_xdmf();
+  return TOFU_OK;
+  TOFU_H5_END
+}
+
+// ------------------------------------------------------------------ reader
+
+struct tofu_recording_reader {
+  std::string path;
+  Handle file;
+  Handle frames_group;
+  tofu_recording_info info{};
+};
+
+extern "C" tofu_status tofu_recording_open(const char* path, tofu_recording_reader** out) {
+  using tofu::fail;
+  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  *out = nullptr;
+  if (!path) return fail(TOFU_E_INVALID_ARGUMENT, "path is NULL");
+  TOFU_H5_BEGIN
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return fail(TOFU_E_IO, "%s: no such file", path);
+  if (H5Fis_hdf5(path) <= 0) return fail(TOFU_E_PARSE, "%s: not an HDF5 file (or truncated before its header)", path);
+  auto r = std::make_unique<tofu_recording_reader>();
+  r->path = path;
+  r->file = tofu::h5::file(H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT));
+  if (!r->file.ok()) return fail(TOFU_E_IO, "%s: HDF5 could not open it (truncated or damaged?)", path);
+  const hid_t root = r->file.get();
+  const std::string& p = r->path;
+  if (tofu::h5::read_attr_string(root, "tofu_format", p) != kFormat)
+    return fail(TOFU_E_PARSE, "%s: not a libtofu recording (tofu_format is not \"%s\")", path, kFormat);
+  const uint32_t version = tofu::h5::read_attr<uint32_t>(root, "format_version", p);
+  if (version != kFormatVersion)
+    return fail(TOFU_E_PARSE, "%s: recording format version %u, this library reads %u", path, version, kFormatVersion);
+  tofu_recording_info& i = r->info;
+  i.struct_size = sizeof i;
+  i.format_version = version;
+  i.library_version = tofu::h5::read_attr<uint32_t>(root, "library_version", p);
+  i.time_step = tofu::h5::read_attr<double>(root, "time_step", p);
+  i.rate = tofu::h5::read_attr<double>(root, "frame_rate", p);
+  std::vector<hsize_t> dims;
+  if (H5Lexists(root, "mesh", H5P_DEFAULT) <= 0) return fail(TOFU_E_PARSE, "%s: group /mesh is missing", path);
+  Handle mesh = tofu::h5::group(H5Gopen2(root, "mesh", H5P_DEFAULT));
+  tofu::h5::open_checked(mesh.get(), "rest_positions", H5T_FLOAT, dims, {0, 3}, p);
+  i.node_count = size_t(dims[0]);
+  tofu::h5::open_checked(mesh.get(), "springs", H5T_INTEGER, dims, {0, 2}, p);
+  i.spring_count = size_t(dims[0]);
+  tofu::h5::open_checked(mesh.get(), "tets", H5T_INTEGER, dims, {0, 4}, p);
+  i.tet_count = size_t(dims[0]);
+  tofu::h5::open_checked(mesh.get(), "surface_flags", H5T_INTEGER, dims, {i.node_count}, p);
+  if (H5Lexists(root, "frames", H5P_DEFAULT) <= 0) return fail(TOFU_E_PARSE, "%s: group /frames is missing", path);
+  r->frames_group = tofu::h5::group(H5Gopen2(root, "frames", H5P_DEFAULT));
+  const hid_t g = r->frames_group.get();
+  // Every series must be there with its shape; the frame count is the
+  // smallest length (a killed writer may have grown some a frame further).
+  struct Expect {
+    const char* name;
+    H5T_class_t cls;
+    std::vector<hsize_t> dims;
+  };
+  const hsize_t n = i.node_count, s = i.spring_count;
+  const Expect series[] = {{"time", H5T_FLOAT, {0}},
+                           {"tick", H5T_INTEGER, {0}},
+                           {"positions", H5T_FLOAT, {0, n, 3}},
+                           {"spring_alive", H5T_INTEGER, {0, s}},
+                           {"tool_position", H5T_FLOAT, {0, 3}},
+                           {"tool_orientation", H5T_FLOAT, {0, 4}},
+                           {"force", H5T_FLOAT, {0, 3}},
+                           {"force_filtered", H5T_FLOAT, {0, 3}}};
+  uint64_t count = UINT64_MAX;
+  for (const Expect& e : series) {
+    tofu::h5::open_checked(g, e.name, e.cls, dims, e.dims, p);
+    count = std::min<uint64_t>(count, dims[0]);
+  }
+  i.frame_count = count;
+  *out = r.release();
+  return TOFU_OK;
+  TOFU_H5_END
+}
+
+extern "C" void tofu_recording_reader_close(tofu_recording_reader* r) { delete r; }
+
+extern "C" tofu_status tofu_recording_get_info(const tofu_recording_reader* r, tofu_recording_info* out) {
+  if (!r) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "reader is NULL");
+  if (!out) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  *out = r->info;
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_recording_read_mesh(const tofu_recording_reader* r, double* rest_positions,
+                                                uint32_t* springs, uint32_t* tets, uint8_t* surface_flags) {
+  if (!r) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "reader is NULL");
+  TOFU_H5_BEGIN
+  Handle mesh = tofu::h5::group(H5Gopen2(r->file.get(), "mesh", H5P_DEFAULT));
+  const hsize_t n = r->info.node_count, s = r->info.spring_count, t = r->info.tet_count;
+  if (rest_positions) {
+    auto v = tofu::h5::read_dataset<double>(mesh.get(), "rest_positions", {n, 3}, r->path);
+    std::copy(v.begin(), v.end(), rest_positions);
+  }
+  if (springs) {
+    auto v = tofu::h5::read_dataset<uint32_t>(mesh.get(), "springs", {s, 2}, r->path);
+    std::copy(v.begin(), v.end(), springs);
+  }
+  if (tets) {
+    auto v = tofu::h5::read_dataset<uint32_t>(mesh.get(), "tets", {t, 4}, r->path);
+    std::copy(v.begin(), v.end(), tets);
+  }
+  if (surface_flags) {
+    auto v = tofu::h5::read_dataset<uint8_t>(mesh.get(), "surface_flags", {n}, r->path);
+    std::copy(v.begin(), v.end(), surface_flags);
+  }
+  return TOFU_OK;
+  TOFU_H5_END
+}
+
+namespace {
+void read_row(hid_t group, const char* name, hid_t mem_type, hsize_t index, const std::vector<hsize_t>& inner,
+              void* out, const std::string& file) {
+  Handle d = tofu::h5::dataset(H5Dopen2(group, name, H5P_DEFAULT));
+  if (!d.ok()) raise(TOFU_E_PARSE, file + ": /frames/" + name + " is missing");
+  std::vector<hsize_t> start{index}, count{1};
+  for (hsize_t x : inner) start.push_back(0), count.push_back(x);
+  Handle fs = tofu::h5::space(H5Dget_space(d.get()));
+  if (H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0)
+    raise(TOFU_E_PARSE, file + ": /frames/" + name + " is too short");
+  Handle ms = tofu::h5::space(H5Screate_simple(int(count.size()), count.data(), nullptr));
+  if (H5Dread(d.get(), mem_type, ms.get(), fs.get(), H5P_DEFAULT, out) < 0)
+    raise(TOFU_E_IO, file + ": cannot read /frames/" + name + " (truncated file?)");
+}
+}  // namespace
+
+extern "C" tofu_status tofu_recording_read_frame(const tofu_recording_reader* r, uint64_t index,
+                                                 tofu_recording_frame* f) {
+  using tofu::fail;
+  if (!r) return fail(TOFU_E_INVALID_ARGUMENT, "reader is NULL");
+  if (!f) return fail(TOFU_E_INVALID_ARGUMENT, "frame is NULL");
+  if (f->struct_size < sizeof(tofu_recording_frame))
+    return fail(TOFU_E_INVALID_ARGUMENT, "frame->struct_size is %u, expected %zu", f->struct_size, sizeof(tofu_recording_frame));
+  if (index >= r->info.frame_count)
+    return fail(TOFU_E_INVALID_ARGUMENT, "frame %llu does not exist: the recording has %llu",
+                (unsigned long long)index, (unsigned long long)r->info.frame_count);
+  TOFU_H5_BEGIN
+  const hid_t g = r->frames_group.get();
+  const std::string& p = r->path;
+  tofu_recording_frame v = *f;
+  read_row(g, "time", H5T_NATIVE_DOUBLE, index, {}, &v.time, p);
+  read_row(g, "tick", H5T_NATIVE_UINT64, index, {}, &v.tick, p);
+  if (f->positions) read_row(g, "positions", H5T_NATIVE_DOUBLE, index, {r->info.node_count, 3}, f->positions, p);
+  if (f->spring_alive) read_row(g, "spring_alive", H5T_NATIVE_UINT8, index, {r->info.spring_count}, f->spring_alive, p);
+  read_row(g, "tool_position", H5T_NATIVE_DOUBLE, index, {3}, v.tool_position, p);
+  read_row(g, "tool_orientation", H5T_NATIVE_DOUBLE, index, {4}, v.tool_orientation, p);
+  read_row(g, "force", H5T_NATIVE_DOUBLE, index, {3}, v.force, p);
+  read_row(g, "force_filtered", H5T_NATIVE_DOUBLE, index, {3}, v.force_filtered, p);
+  *f = v;
+  return TOFU_OK;
+  TOFU_H5_END
+}

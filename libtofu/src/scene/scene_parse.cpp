@@ -1,0 +1,651 @@
+// Reading a scene file (docs/scene-format.md): every key checked, every
+// error a TOFU_E_PARSE naming the key path ("tool.radius: must be > 0").
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "scene/scene.h"
+
+namespace tofu::scene {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+struct ParseError {
+  tofu_status status;
+  std::string message;
+};
+
+[[noreturn]] void error(const std::string& path, const std::string& what) {
+  throw ParseError{TOFU_E_PARSE, path + ": " + what};
+}
+
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+const char* type_name(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "an array";
+    case json::value_t::string: return "a string";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned:
+    case json::value_t::number_float: return "a number";
+    default: return "not a value";
+  }
+}
+
+std::string fmt(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// An object whose keys are all known; accessors with defaults and ranges.
+class Obj {
+ public:
+  Obj(const json& j, std::string path, std::initializer_list<const char*> keys)
+      : j_(j), path_(std::move(path)) {
+    if (!j.is_object()) error(path_.empty() ? "scene" : path_, std::string("must be an object, got ") + type_name(j));
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      bool known = false;
+      for (const char* k : keys) known |= it.key() == k;
+      if (!known) {
+        std::string list;
+        for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + k;
+        error(join(path_, it.key()), "unknown key (known here: " + list + ")");
+      }
+    }
+  }
+  bool has(const char* key) const { return j_.contains(key); }
+  const json& at(const char* key) const { return j_.at(key); }
+  std::string path(const char* key) const { return join(path_, key); }
+
+  double number(const char* key, double def) const {
+    if (!has(key)) return def;
+    const json& v = j_.at(key);
+    if (!v.is_number()) error(path(key), std::string("must be a number, got ") + type_name(v));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) error(path(key), "must be finite");
+    return d;
+  }
+  double positive(const char* key, double def, const char* unit = "") const {
+    const double d = number(key, def);
+    if (!(d > 0)) error(path(key), std::string("must be > 0") + unit + ", got " + fmt(d));
+    return d;
+  }
+  double non_negative(const char* key, double def, const char* unit = "") const {
+    const double d = number(key, def);
+    if (!(d >= 0)) error(path(key), std::string("must be >= 0") + unit + ", got " + fmt(d));
+    return d;
+  }
+  double in_range(const char* key, double def, double lo, double hi) const {
+    const double d = number(key, def);
+    if (!(d >= lo && d <= hi))
+      error(path(key), "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(d));
+    return d;
+  }
+  uint32_t integer(const char* key, uint32_t def, uint32_t lo, uint32_t hi) const {
+    if (!has(key)) return def;
+    const json& v = j_.at(key);
+    if (!v.is_number_integer() && !v.is_number_unsigned())
+      error(path(key), std::string("must be an integer, got ") + type_name(v) +
+                           (v.is_number() ? " with a fraction" : ""));
+    const long long d = v.get<long long>();
+    if (d < (long long)lo || d > (long long)hi)
+      error(path(key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                           std::to_string(d));
+    return uint32_t(d);
+  }
+  bool boolean(const char* key, bool def) const {
+    if (!has(key)) return def;
+    const json& v = j_.at(key);
+    if (!v.is_boolean()) error(path(key), std::string("must be true or false, got ") + type_name(v));
+    return v.get<bool>();
+  }
+  std::string string(const char* key, const std::string& def) const {
+    if (!has(key)) return def;
+    const json& v = j_.at(key);
+    if (!v.is_string()) error(path(key), std::string("must be a string, got ") + type_name(v));
+    return v.get<std::string>();
+  }
+  void vector(const char* key, double* out, size_t n) const {
+    if (has(key)) read_vector(j_.at(key), path(key), out, n);
+  }
+
+  static void read_vector(const json& v, const std::string& where, double* out, size_t n) {
+    if (!v.is_array() || v.size() != n)
+      error(where, "must be an array of " + std::to_string(n) + " numbers, got " +
+                       (v.is_array() ? std::to_string(v.size()) + " elements" : std::string(type_name(v))));
+    for (size_t i = 0; i < n; ++i) {
+      if (!v[i].is_number()) error(where + "[" + std::to_string(i) + "]", "must be a number");
+      out[i] = v[i].get<double>();
+      if (!std::isfinite(out[i])) error(where + "[" + std::to_string(i) + "]", "must be finite");
+    }
+  }
+
+ private:
+  const json& j_;
+  std::string path_;
+};
+
+void check_quaternion(const double* q, const std::string& where) {
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (!(n > 1e-6)) error(where, "must be a non-zero quaternion (w, x, y, z)");
+}
+
+std::string resolve(const std::string& base, const std::string& p) {
+  if (p.empty()) return p;
+  fs::path path(p);
+  if (path.is_absolute() || base.empty()) return path.lexically_normal().string();
+  return (fs::path(base) / path).lexically_normal().string();
+}
+
+void parse_object(const json& j, tofu_scene& s) {
+  const Obj o(j, "object", {"shape", "size", "radius", "height", "file", "origin", "place_on_ground",
+                            "mass", "spacing", "snap_distance", "relax_iterations", "min_tet_quality"});
+  tofu_mesh_def& m = s.mesh;
+  const std::string shape = o.string("shape", o.has("file") ? "file" : "box");
+  if (shape == "box") m.shape = TOFU_SHAPE_BOX;
+  else if (shape == "sphere") m.shape = TOFU_SHAPE_SPHERE;
+  else if (shape == "cylinder") m.shape = TOFU_SHAPE_CYLINDER;
+  else if (shape == "file") m.shape = TOFU_SHAPE_TRIANGLES;
+  else error(o.path("shape"), "must be one of box, sphere, cylinder, file, got \"" + shape + "\"");
+  if (m.shape == TOFU_SHAPE_TRIANGLES) {
+    if (!o.has("file")) error(o.path("file"), "is needed when object.shape is \"file\"");
+    s.mesh_file = resolve(s.base_dir, o.string("file", ""));
+    if (s.mesh_file.empty()) error(o.path("file"), "must not be empty");
+  } else if (o.has("file")) {
+    error(o.path("file"), "only with object.shape \"file\" (the shape is " + shape + ")");
+  }
+  if (o.has("size") && m.shape != TOFU_SHAPE_BOX) error(o.path("size"), "only for a box");
+  if (o.has("radius") && m.shape != TOFU_SHAPE_SPHERE && m.shape != TOFU_SHAPE_CYLINDER)
+    error(o.path("radius"), "only for a sphere or a cylinder");
+  if (o.has("height") && m.shape != TOFU_SHAPE_CYLINDER) error(o.path("height"), "only for a cylinder");
+  o.vector("size", m.size, 3);
+  for (int k = 0; k < 3; ++k)
+    if (!(m.size[k] > 0)) error(o.path("size") + "[" + std::to_string(k) + "]", "must be > 0 m, got " + fmt(m.size[k]));
+  m.radius = o.positive("radius", m.radius, " m");
+  m.height = o.positive("height", m.height, " m");
+  o.vector("origin", m.origin, 3);
+  m.place_on_ground = o.boolean("place_on_ground", m.place_on_ground != 0) ? 1 : 0;
+  s.world.material.total_mass = o.positive("mass", s.world.material.total_mass, " kg");
+  m.spacing = o.positive("spacing", m.spacing, " m");
+  m.snap_distance = o.non_negative("snap_distance", m.snap_distance, " m");
+  m.relax_iterations = o.integer("relax_iterations", m.relax_iterations, 0, 100000);
+  m.min_tet_quality = o.in_range("min_tet_quality", m.min_tet_quality, 0.0, 1.0);
+}
+
+void parse_material(const json& j, tofu_scene& s) {
+  const Obj o(j, "material", {"spring_k", "damping_alpha", "stretch_limit", "friction_static", "friction_dynamic"});
+  tofu_material& m = s.world.material;
+  m.spring_k = o.positive("spring_k", m.spring_k, " N/m");
+  m.damping_alpha = o.non_negative("damping_alpha", m.damping_alpha);
+  m.stretch_limit = o.number("stretch_limit", m.stretch_limit);
+  if (!(m.stretch_limit > 1)) error(o.path("stretch_limit"), "must be > 1, got " + fmt(m.stretch_limit));
+  m.friction_static = o.non_negative("friction_static", m.friction_static);
+  m.friction_dynamic = o.non_negative("friction_dynamic", m.friction_dynamic);
+  if (m.friction_dynamic > m.friction_static)
+    error(o.path("friction_dynamic"), "must not exceed material.friction_static (" + fmt(m.friction_static) +
+                                          "), got " + fmt(m.friction_dynamic));
+}
+
+void parse_simulation(const json& j, tofu_scene& s) {
+  const Obj o(j, "simulation", {"time_step", "substeps", "integrator", "solver_iterations", "solver_tolerance",
+                                "gravity", "ground_height", "force_filter_window", "features"});
+  tofu_world_def& w = s.world;
+  w.time_step = o.positive("time_step", w.time_step, " s");
+  if (w.time_step > 1) error(o.path("time_step"), "must be <= 1 s, got " + fmt(w.time_step));
+  w.substeps = o.integer("substeps", w.substeps, 1, 100000);
+  const std::string integrator = o.string("integrator", "exponential");
+  if (integrator == "exponential") w.integrator = TOFU_INTEGRATOR_EXPONENTIAL;
+  else if (integrator == "symplectic_euler") w.integrator = TOFU_INTEGRATOR_SYMPLECTIC_EULER;
+  else if (integrator == "implicit_euler") w.integrator = TOFU_INTEGRATOR_IMPLICIT_EULER;
+  else if (integrator == "xpbd") w.integrator = TOFU_INTEGRATOR_XPBD;
+  else error(o.path("integrator"), "must be one of exponential, symplectic_euler, implicit_euler, xpbd, got \"" +
+                                       integrator + "\"");
+  w.solver_iterations = o.integer("solver_iterations", w.solver_iterations, 0, 1000000);
+  w.solver_tolerance = o.non_negative("solver_tolerance", w.solver_tolerance);
+  o.vector("gravity", w.gravity, 3);
+  w.ground_height = o.number("ground_height", w.ground_height);
+  w.force_filter_window = o.integer("force_filter_window", w.force_filter_window, 1, 10000);
+  if (o.has("features")) {
+    const Obj f(o.at("features"), o.path("features"), {"cutting", "friction", "ground", "energy", "render_geometry"});
+    const std::pair<const char*, uint32_t> bits[] = {{"cutting", TOFU_FEATURE_CUTTING},
+                                                     {"friction", TOFU_FEATURE_FRICTION},
+                                                     {"ground", TOFU_FEATURE_GROUND},
+                                                     {"energy", TOFU_FEATURE_ENERGY},
+                                                     {"render_geometry", TOFU_FEATURE_RENDER_GEOMETRY}};
+    for (const auto& [key, bit] : bits) {
+      if (!f.has(key)) continue;
+      if (f.boolean(key, true)) w.features |= bit;
+      else w.features &= ~bit;
+    }
+  }
+}
+
+void parse_tool(const json& j, tofu_scene& s) {
+  if (j.is_null()) {
+    s.has_tool = false;
+    return;
+  }
+  const Obj o(j, "tool", {"preset", "shape", "radius", "width", "depth", "length", "points", "position", "orientation"});
+  s.has_tool = true;
+  tofu_tool_def& t = s.tool;
+  const std::string preset = o.string("preset", o.has("shape") ? "" : "round");
+  if (preset == "round") t = tofu_tool_round_stick();
+  else if (preset == "square") t = tofu_tool_square_stick();
+  else if (preset == "diagonal") t = tofu_tool_diagonal_stick();
+  else if (!preset.empty()) error(o.path("preset"), "must be one of round, square, diagonal, got \"" + preset + "\"");
+  if (o.has("shape")) {
+    const std::string shape = o.string("shape", "");
+    if (shape == "cylinder") t.shape = TOFU_TOOL_CYLINDER;
+    else if (shape == "box") t.shape = TOFU_TOOL_BOX;
+    else if (shape == "sphere") t.shape = TOFU_TOOL_SPHERE;
+    else if (shape == "convex_hull") t.shape = TOFU_TOOL_CONVEX_HULL;
+    else error(o.path("shape"), "must be one of cylinder, box, sphere, convex_hull, got \"" + shape + "\"");
+    if (preset.empty()) {  // a tool from scratch: the round stick's sizes as defaults
+      const tofu_tool_def r = tofu_tool_round_stick();
+      t.radius = r.radius;
+      t.length = r.length;
+      t.width = t.depth = 0.006;
+    }
+  }
+  t.struct_size = sizeof(tofu_tool_def);
+  // Sizes the shape uses get defaults; any size given must be > 0.
+  const bool round = t.shape == TOFU_TOOL_CYLINDER || t.shape == TOFU_TOOL_SPHERE;
+  const bool boxy = t.shape == TOFU_TOOL_BOX;
+  if (round && !(t.radius > 0)) t.radius = 0.004;
+  if (boxy && !(t.width > 0)) t.width = 0.006;
+  if (boxy && !(t.depth > 0)) t.depth = 0.006;
+  if (!(t.length > 0)) t.length = 0.05;
+  if (o.has("radius")) t.radius = o.positive("radius", t.radius, " m");
+  if (o.has("width")) t.width = o.positive("width", t.width, " m");
+  if (o.has("depth")) t.depth = o.positive("depth", t.depth, " m");
+  if (o.has("length")) t.length = o.positive("length", t.length, " m");
+  if (t.shape == TOFU_TOOL_CONVEX_HULL) {
+    if (!o.has("points")) error(o.path("points"), "is needed for a convex_hull tool");
+    const json& p = o.at("points");
+    if (!p.is_array() || p.size() < 4) error(o.path("points"), "must be an array of at least 4 points [x, y, z]");
+    s.tool_points.resize(3 * p.size());
+    for (size_t i = 0; i < p.size(); ++i)
+      Obj::read_vector(p[i], o.path("points") + "[" + std::to_string(i) + "]", &s.tool_points[3 * i], 3);
+  } else if (o.has("points")) {
+    error(o.path("points"), "only for a convex_hull tool");
+  }
+  o.vector("position", s.tool_start, 3);
+  o.vector("orientation", s.tool_start_orientation, 4);
+  check_quaternion(s.tool_start_orientation, o.path("orientation"));
+}
+
+Waypoint parse_waypoint(const json& j, const std::string& where) {
+  const Obj o(j, where, {"t", "position", "orientation"});
+  if (!o.has("t")) error(o.path("t"), "is needed (s)");
+  if (!o.has("position")) error(o.path("position"), "is needed (m)");
+  Waypoint w;
+  w.t = o.non_negative("t", 0, " s");
+  o.vector("position", w.position, 3);
+  o.vector("orientation", w.orientation, 4);
+  check_quaternion(w.orientation, o.path("orientation"));
+  return w;
+}
+
+void parse_motion(const json& j, tofu_scene& s) {
+  if (!j.is_object()) error("motion", std::string("must be an object, got ") + type_name(j));
+  if (!j.contains("type")) error("motion.type", "is needed: press, waypoints, device or none");
+  if (!j.at("type").is_string()) error("motion.type", "must be a string");
+  const std::string type = j.at("type").get<std::string>();
+  if (type == "press") {
+    // The paper's experiment: from `start`, along `direction` (default
+    // straight down) at `speed` until `depth` is covered, then hold.
+    const Obj o(j, "motion", {"type", "start", "speed", "depth", "direction", "orientation"});
+    Waypoint a;
+    a.position[1] = 0.031;
+    o.vector("start", a.position, 3);
+    o.vector("orientation", a.orientation, 4);
+    check_quaternion(a.orientation, o.path("orientation"));
+    double dir[3] = {0, -1, 0};
+    o.vector("direction", dir, 3);
+    const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    if (!(len > 1e-12)) error(o.path("direction"), "must not be zero");
+    const double speed = o.positive("speed", 0.001, " m/s");
+    const double depth = o.non_negative("depth", a.position[1], " m");
+    Waypoint b = a;
+    b.t = depth / speed;
+    for (int k = 0; k < 3; ++k) b.position[k] += depth * dir[k] / len;
+    s.motion = TOFU_SCENE_MOTION_WAYPOINTS;
+    s.waypoints = {a, b};
+  } else if (type == "waypoints") {
+    const Obj o(j, "motion", {"type", "waypoints"});
+    if (!o.has("waypoints")) error(o.path("waypoints"), "is needed");
+    const json& w = o.at("waypoints");
+    if (!w.is_array() || w.empty()) error(o.path("waypoints"), "must be a non-empty array");
+    for (size_t i = 0; i < w.size(); ++i) {
+      const std::string where = o.path("waypoints") + "[" + std::to_string(i) + "]";
+      s.waypoints.push_back(parse_waypoint(w[i], where));
+      if (i > 0 && s.waypoints[i].t < s.waypoints[i - 1].t) error(where + ".t", "time goes backwards");
+    }
+    s.motion = TOFU_SCENE_MOTION_WAYPOINTS;
+  } else if (type == "device") {
+    const Obj o(j, "motion", {"type", "plugin", "config", "force_scale", "send_force"});
+    s.device_plugin = o.string("plugin", "");
+    if (s.device_plugin.empty()) error(o.path("plugin"), "is needed: a plugin name (\"simulated\") or path");
+    if (o.has("config")) {
+      if (!o.at("config").is_object()) error(o.path("config"), "must be an object (the plugin's JSON config)");
+      s.device_config = o.at("config").dump();
+    } else {
+      s.device_config = "{}";
+    }
+    s.force_scale = o.number("force_scale", 1.0);
+    s.send_force = o.boolean("send_force", true);
+    s.motion = TOFU_SCENE_MOTION_DEVICE;
+  } else if (type == "none") {
+    const Obj o(j, "motion", {"type"});
+    s.motion = TOFU_SCENE_MOTION_NONE;
+  } else {
+    error("motion.type", "must be one of press, waypoints, device, none, got \"" + type + "\"");
+  }
+}
+
+// "key": "file" is short for "key": {"file": "file"}.
+const json* expand_file_shorthand(const json& j, json& storage) {
+  if (!j.is_string()) return &j;
+  storage = json::object({{"file", j.get<std::string>()}});
+  return &storage;
+}
+
+void parse_camera(const json& j, const std::string& where, tofu_camera& c) {
+  const Obj o(j, where, {"eye", "target", "up", "fov_y"});
+  o.vector("eye", c.eye, 3);
+  o.vector("target", c.target, 3);
+  o.vector("up", c.up, 3);
+  c.fov_y = o.in_range("fov_y", c.fov_y, 1.0, 170.0);
+  const double d[3] = {c.eye[0] - c.target[0], c.eye[1] - c.target[1], c.eye[2] - c.target[2]};
+  if (!(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > 0)) error(where + ".eye", "must differ from the target");
+}
+
+void parse_color(const Obj& o, const char* key, float* c) {
+  if (!o.has(key)) return;
+  double v[3];
+  o.vector(key, v, 3);
+  for (int k = 0; k < 3; ++k) {
+    if (!(v[k] >= 0 && v[k] <= 1)) error(o.path(key) + "[" + std::to_string(k) + "]", "must be in [0, 1]");
+    c[k] = float(v[k]);
+  }
+}
+
+void parse_outputs(const json& j, tofu_scene& s) {
+  const Obj o(j, "outputs", {"directory", "summary", "force_csv", "recording", "pictures", "checkpoint"});
+  // Outputs go under the current directory unless absolute.
+  s.output_dir = resolve("", o.string("directory", "tofu-out"));
+  if (s.output_dir.empty()) error(o.path("directory"), "must not be empty");
+  const auto in_dir = [&](const std::string& f) { return resolve(s.output_dir, f); };
+  if (o.has("summary")) {
+    const std::string f = o.string("summary", "");
+    if (f.empty()) error(o.path("summary"), "must not be empty");
+    s.summary_file = in_dir(f);
+  }
+  json storage;
+  if (o.has("force_csv")) {
+    const Obj c(*expand_file_shorthand(o.at("force_csv"), storage), o.path("force_csv"), {"file", "every"});
+    s.force_csv.on = true;
+    s.force_csv.file = in_dir(c.string("file", "force.csv"));
+    s.force_csv.every = c.integer("every", 10, 1, 1000000000);
+  }
+  if (o.has("recording")) {
+    const Obj r(*expand_file_shorthand(o.at("recording"), storage), o.path("recording"),
+                {"file", "rate", "compression", "flush_every", "xdmf"});
+    s.recording.on = true;
+    s.recording.file = in_dir(r.string("file", "recording.h5"));
+    s.recording.rate = r.non_negative("rate", 100, " frames/s");
+    s.recording.compression = r.integer("compression", 4, 0, 9);
+    s.recording.flush_every = r.integer("flush_every", 10, 1, 1000000);
+    s.recording.xdmf = r.boolean("xdmf", true);
+  }
+  if (o.has("pictures")) {
+    const Obj p(o.at("pictures"), o.path("pictures"),
+                {"prefix", "fps", "times", "first", "last", "width", "height", "camera", "draw_tool",
+                 "draw_ground", "object_color", "fracture_color", "tool_color", "ground_color", "background"});
+    Pictures& pic = s.pictures;
+    pic.on = true;
+    pic.prefix = in_dir(p.string("prefix", "frame"));
+    pic.fps = p.non_negative("fps", 0, " frames/s");
+    if (p.has("times")) {
+      const json& t = p.at("times");
+      if (!t.is_array()) error(p.path("times"), "must be an array of times (s)");
+      for (size_t i = 0; i < t.size(); ++i) {
+        if (!t[i].is_number() || !(t[i].get<double>() >= 0))
+          error(p.path("times") + "[" + std::to_string(i) + "]", "must be a time >= 0 s");
+        pic.times.push_back(t[i].get<double>());
+      }
+    }
+    pic.first = p.boolean("first", true);
+    pic.last = p.boolean("last", true);
+    pic.render.width = p.integer("width", pic.render.width, 1, 8192);
+    pic.render.height = p.integer("height", pic.render.height, 1, 8192);
+    if (p.has("camera")) parse_camera(p.at("camera"), p.path("camera"), pic.render.camera);
+    pic.render.draw_tool = p.boolean("draw_tool", true) ? 1 : 0;
+    pic.render.draw_ground = p.boolean("draw_ground", true) ? 1 : 0;
+    parse_color(p, "object_color", pic.render.object_color);
+    parse_color(p, "fracture_color", pic.render.fracture_color);
+    parse_color(p, "tool_color", pic.render.tool_color);
+    parse_color(p, "ground_color", pic.render.ground_color);
+    parse_color(p, "background", pic.render.background);
+  }
+  if (o.has("checkpoint")) {
+    const Obj c(*expand_file_shorthand(o.at("checkpoint"), storage), o.path("checkpoint"), {"file", "time"});
+    s.checkpoint.on = true;
+    s.checkpoint.file = in_dir(c.string("file", "checkpoint.h5"));
+    s.checkpoint.time = c.has("time") ? c.non_negative("time", 0, " s") : -1;
+  }
+}
+
+std::unique_ptr<tofu_scene> parse(const std::string& text, const std::string& base_dir) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw ParseError{TOFU_E_PARSE, std::string("scene is not valid JSON: ") + e.what()};
+  }
+  auto s = std::make_unique<tofu_scene>();
+  s->base_dir = base_dir;
+  s->mesh = tofu_mesh_def_default();
+  s->world = tofu_world_def_default();
+  s->pictures.render = tofu_render_def_default();
+  s->output_dir = "tofu-out";
+  const Obj o(root, "", {"$schema", "format", "version", "name", "description", "object", "material",
+                         "simulation", "tool", "motion", "duration", "outputs"});
+  if (o.has("format") && o.string("format", "") != "tofu-scene")
+    error("format", "must be \"tofu-scene\"");
+  if (o.has("version") && o.integer("version", 1, 0, 1000) != 1)
+    error("version", "this library reads scene version 1");
+  s->name = o.string("name", "scene");
+  (void)o.string("description", "");
+  (void)o.string("$schema", "");
+  if (o.has("object")) parse_object(o.at("object"), *s);
+  if (o.has("material")) parse_material(o.at("material"), *s);
+  if (o.has("simulation")) parse_simulation(o.at("simulation"), *s);
+  if (o.has("tool")) parse_tool(o.at("tool"), *s);
+  else s->has_tool = false;
+  if (o.has("motion")) parse_motion(o.at("motion"), *s);
+  if (s->motion != TOFU_SCENE_MOTION_NONE && !s->has_tool) error("motion", "needs a tool (the scene has none)");
+  if (s->motion == TOFU_SCENE_MOTION_WAYPOINTS) s->duration = s->waypoints.back().t;
+  if (o.has("duration")) s->duration = o.positive("duration", 0, " s");
+  else if (s->motion != TOFU_SCENE_MOTION_WAYPOINTS) error("duration", "is needed (s) unless the motion is scripted");
+  if (!(s->duration > 0)) error("duration", "must be > 0 s (the scripted motion takes no time)");
+  if (s->duration / s->world.time_step > 4e9) error("duration", "is more than 4e9 ticks");
+  if (o.has("outputs")) parse_outputs(o.at("outputs"), *s);
+  if (s->pictures.on && !(s->world.features & TOFU_FEATURE_RENDER_GEOMETRY))
+    error("outputs.pictures", "need simulation.features.render_geometry");
+  if (s->pictures.on && s->pictures.fps * s->duration > 100000)
+    error("outputs.pictures.fps", "would make " + fmt(s->pictures.fps * s->duration) +
+                                      " pictures in " + fmt(s->duration) + " s (at most 100000)");
+  if (s->has_tool) {
+    s->tool.points = s->tool_points.empty() ? nullptr : s->tool_points.data();
+    s->tool.point_count = s->tool_points.size() / 3;
+  }
+  return s;
+}
+
+tofu_status finish(std::unique_ptr<tofu_scene> s, tofu_scene** out) {
+  *out = s.release();
+  return TOFU_OK;
+}
+
+}  // namespace
+
+void pose_at(const tofu_scene& s, double t, double position[3], double orientation[4]) {
+  const auto& w = s.waypoints;
+  if (w.empty()) {
+    for (int k = 0; k < 3; ++k) position[k] = s.tool_start[k];
+    for (int k = 0; k < 4; ++k) orientation[k] = s.tool_start_orientation[k];
+    return;
+  }
+  size_t i = 0;
+  while (i + 1 < w.size() && w[i + 1].t <= t) ++i;
+  const Waypoint& a = w[i];
+  if (i + 1 == w.size() || t <= a.t) {
+    for (int k = 0; k < 3; ++k) position[k] = a.position[k];
+    for (int k = 0; k < 4; ++k) orientation[k] = a.orientation[k];
+    return;
+  }
+  const Waypoint& b = w[i + 1];
+  const double u = (t - a.t) / (b.t - a.t);
+  for (int k = 0; k < 3; ++k) position[k] = a.position[k] + u * (b.position[k] - a.position[k]);
+  // Slerp on normalised quaternions, the short way.
+  double qa[4], qb[4], na = 0, nb = 0, dot = 0;
+  for (int k = 0; k < 4; ++k) na += a.orientation[k] * a.orientation[k], nb += b.orientation[k] * b.orientation[k];
+  na = std::sqrt(na);
+  nb = std::sqrt(nb);
+  for (int k = 0; k < 4; ++k) qa[k] = a.orientation[k] / na, qb[k] = b.orientation[k] / nb, dot += qa[k] * qb[k];
+  if (dot < 0) {
+    for (double& q : qb) q = -q;
+    dot = -dot;
+  }
+  double wa = 1 - u, wb = u;
+  if (dot < 0.9995) {
+    const double theta = std::acos(dot), st = std::sin(theta);
+    wa = std::sin((1 - u) * theta) / st;
+    wb = std::sin(u * theta) / st;
+  }
+  for (int k = 0; k < 4; ++k) orientation[k] = wa * qa[k] + wb * qb[k];
+}
+
+}  // namespace tofu::scene
+
+namespace {
+using tofu::scene::ParseError;
+
+// Paper section 3.2 / Table 1: the 3 cm, 30 g cube, the 8 mm round stick at
+// 1 mm/s from 1 mm above the top to the bottom.
+const char kDefaultScene[] = R"json({
+  "format": "tofu-scene",
+  "version": 1,
+  "name": "paper cube press (section 3.2, figure 10)",
+  "object": {"shape": "box", "size": [0.03, 0.03, 0.03], "mass": 0.030, "spacing": 0.0034},
+  "material": {"spring_k": 30, "damping_alpha": 30, "stretch_limit": 1.3,
+               "friction_static": 3.0, "friction_dynamic": 1.5},
+  "simulation": {"time_step": 0.001, "substeps": 1, "integrator": "exponential"},
+  "tool": {"preset": "round"},
+  "motion": {"type": "press", "start": [0, 0.031, 0], "speed": 0.001, "depth": 0.031},
+  "outputs": {
+    "directory": "tofu-out",
+    "summary": "summary.json",
+    "force_csv": {"file": "force.csv", "every": 10},
+    "recording": {"file": "recording.h5", "rate": 20},
+    "pictures": {"prefix": "cube", "times": [0, 5, 16, 31], "first": false, "last": false,
+                 "width": 640, "height": 480}
+  }
+}
+)json";
+}  // namespace
+
+extern "C" const char* tofu_scene_default_json(void) { return kDefaultScene; }
+
+extern "C" tofu_status tofu_scene_parse(const char* json, const char* base_dir, tofu_scene** out) {
+  using tofu::fail;
+  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  *out = nullptr;
+  if (!json) return fail(TOFU_E_INVALID_ARGUMENT, "json is NULL");
+  try {
+    return tofu::scene::finish(tofu::scene::parse(json, base_dir ? base_dir : ""), out);
+  } catch (const ParseError& e) {
+    return fail(e.status, "%s", e.message.c_str());
+  } catch (const std::bad_alloc&) {
+    return fail(TOFU_E_OUT_OF_MEMORY, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(TOFU_E_PARSE, "scene: %s", e.what());
+  }
+}
+
+extern "C" tofu_status tofu_scene_load(const char* path, tofu_scene** out) {
+  using tofu::fail;
+  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  *out = nullptr;
+  if (!path) return fail(TOFU_E_INVALID_ARGUMENT, "path is NULL");
+  TOFU_GUARD_BEGIN
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(TOFU_E_IO, "cannot open scene file %s: %s", path, std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return fail(TOFU_E_IO, "cannot read scene file %s", path);
+  const std::string base = std::filesystem::path(path).parent_path().string();
+  const tofu_status s = tofu_scene_parse(text.str().c_str(), base.empty() ? "." : base.c_str(), out);
+  if (s != TOFU_OK) {
+    const std::string why = tofu_last_error();
+    return fail(s, "%s: %s", path, why.c_str());
+  }
+  return TOFU_OK;
+  TOFU_GUARD_END
+}
+
+extern "C" void tofu_scene_destroy(tofu_scene* scene) { delete scene; }
+
+extern "C" tofu_status tofu_scene_get_info(const tofu_scene* s, tofu_scene_info* out) {
+  using tofu::fail;
+  if (!s) return fail(TOFU_E_INVALID_ARGUMENT, "scene is NULL");
+  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  tofu_scene_info i{};
+  i.struct_size = sizeof i;
+  i.name = s->name.c_str();
+  i.mesh = s->mesh;
+  i.mesh_file = s->mesh_file.empty() ? nullptr : s->mesh_file.c_str();
+  i.world = s->world;
+  i.has_tool = s->has_tool;
+  i.tool = s->tool;
+  i.motion = s->motion;
+  i.device_plugin = s->device_plugin.empty() ? nullptr : s->device_plugin.c_str();
+  i.duration = s->duration;
+  i.ticks = uint64_t(std::llround(s->duration / s->world.time_step));
+  i.output_directory = s->output_dir.c_str();
+  i.has_force_csv = s->force_csv.on;
+  i.has_recording = s->recording.on;
+  i.has_pictures = s->pictures.on;
+  i.has_checkpoint = s->checkpoint.on;
+  *out = i;
+  return TOFU_OK;
+}
+
+extern "C" tofu_status tofu_scene_tool_pose(const tofu_scene* s, double t, double position[3],
+                                            double orientation[4]) {
+  using tofu::fail;
+  if (!s) return fail(TOFU_E_INVALID_ARGUMENT, "scene is NULL");
+  if (!position || !orientation) return fail(TOFU_E_INVALID_ARGUMENT, "position or orientation is NULL");
+  if (!std::isfinite(t)) return fail(TOFU_E_INVALID_ARGUMENT, "t must be finite");
+  if (s->motion != TOFU_SCENE_MOTION_WAYPOINTS)
+    return fail(TOFU_E_STATE, "the scene's motion is not scripted (no waypoints)");
+  tofu::scene::pose_at(*s, t, position, orientation);
+  return TOFU_OK;
+}

@@ -1,0 +1,363 @@
+// Running a scene: build only what it names (mesh, world, tool, device,
+// recording, renderer), tick from start to end, write the outputs.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "scene/scene.h"
+#include "tofu/tofu_device.h"
+#include "tofu/tofu_io.h"
+#include "tofu/tofu_render.h"
+
+namespace tofu::scene {
+namespace {
+
+struct MeshFree {
+  void operator()(tofu_mesh* m) const { tofu_mesh_destroy(m); }
+};
+struct WorldFree {
+  void operator()(tofu_world* w) const { tofu_world_destroy(w); }
+};
+struct DeviceFree {
+  void operator()(tofu_device* d) const { tofu_device_close(d); }
+};
+struct RecordingFree {
+  void operator()(tofu_recording* r) const { tofu_recording_close(r); }
+};
+struct RendererFree {
+  void operator()(tofu_renderer* r) const { tofu_renderer_destroy(r); }
+};
+struct FileClose {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
+// Prefixes the last error with what was being done, keeps the status.
+tofu_status context(tofu_status s, const char* what) {
+  if (s == TOFU_OK) return s;
+  const std::string why = tofu_last_error();
+  return fail(s, "%s: %s", what, why.c_str());
+}
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+tofu_status make_parent(const std::string& file) {
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+  if (ec) return fail(TOFU_E_IO, "cannot create the directory %s: %s", dir.string().c_str(), ec.message().c_str());
+  return TOFU_OK;
+}
+
+class Run {
+ public:
+  Run(const tofu_scene& s, const tofu_scene_run_def& def, tofu_scene_summary& sum)
+      : s_(s), def_(def), sum_(sum) {}
+
+  tofu_status go() {
+    if (tofu_status st = build(); st != TOFU_OK) return st;
+    return loop();
+  }
+
+ private:
+  std::string out_path(const std::string& resolved) const {
+    // A run directory given at run time replaces the scene's directory.
+    if (!def_.output_directory) return resolved;
+    const std::filesystem::path rel = std::filesystem::path(resolved).lexically_relative(s_.output_dir);
+    return (std::filesystem::path(def_.output_directory) / rel).lexically_normal().string();
+  }
+
+  tofu_status build() {
+    tofu_mesh* m = nullptr;
+    tofu_status st = s_.mesh_file.empty() ? tofu_mesh_build(&s_.mesh, &m)
+                                          : tofu_mesh_build_from_file(s_.mesh_file.c_str(), &s_.mesh, &m);
+    if (st != TOFU_OK) return context(st, "object");
+    mesh_.reset(m);
+    tofu_mesh_info info{};
+    info.struct_size = sizeof info;
+    tofu_mesh_get_info(mesh_.get(), &info);
+    sum_.node_count = info.node_count;
+    sum_.surface_node_count = info.surface_node_count;
+    sum_.spring_count = info.spring_count;
+    sum_.tet_count = info.tet_count;
+
+    tofu_world* w = nullptr;
+    if ((st = tofu_world_create(mesh_.get(), &s_.world, &w)) != TOFU_OK) return context(st, "simulation");
+    world_.reset(w);
+    if (s_.has_tool) {
+      if ((st = tofu_world_set_tool(world_.get(), &s_.tool)) != TOFU_OK) return context(st, "tool");
+      double p[3], q[4];
+      pose_at(s_, 0.0, p, q);
+      if (s_.motion == TOFU_SCENE_MOTION_DEVICE) {
+        tofu_device* d = nullptr;
+        if ((st = tofu_device_open(s_.device_plugin.c_str(), s_.device_config.c_str(), &d)) != TOFU_OK)
+          return context(st, "motion.plugin");
+        device_.reset(d);
+        if ((st = tofu_device_start(device_.get())) != TOFU_OK) return context(st, "motion: device start");
+        tofu_device_state ds{};
+        ds.struct_size = sizeof ds;
+        if ((st = tofu_device_read_state(device_.get(), &ds)) != TOFU_OK && st != TOFU_E_DEVICE)
+          return context(st, "motion: device read");
+        std::memcpy(p, ds.position, sizeof p);
+        std::memcpy(q, ds.orientation, sizeof q);
+      }
+      if ((st = tofu_world_set_tool_pose(world_.get(), p, q)) != TOFU_OK) return context(st, "tool pose");
+    }
+    if (s_.force_csv.on) {
+      const std::string f = out_path(s_.force_csv.file);
+      if ((st = make_parent(f)) != TOFU_OK) return context(st, "outputs.force_csv");
+      csv_.reset(std::fopen(f.c_str(), "w"));
+      if (!csv_) return fail(TOFU_E_IO, "outputs.force_csv: cannot create %s: %s", f.c_str(), std::strerror(errno));
+      std::fprintf(csv_.get(),
+                   "time_s,tick,tool_x_m,tool_y_m,tool_z_m,force_x_N,force_y_N,force_z_N,"
+                   "filtered_x_N,filtered_y_N,filtered_z_N,contacts,springs_alive\n");
+    }
+    if (s_.recording.on) {
+      const std::string f = out_path(s_.recording.file);
+      if ((st = make_parent(f)) != TOFU_OK) return context(st, "outputs.recording");
+      tofu_recording_def rd = tofu_recording_def_default();
+      rd.rate = s_.recording.rate;
+      rd.compression = s_.recording.compression;
+      rd.flush_every = s_.recording.flush_every;
+      rd.write_xdmf = s_.recording.xdmf;
+      tofu_recording* r = nullptr;
+      st = tofu_recording_create(f.c_str(), world_.get(), &rd, &r);
+      if (st == TOFU_E_UNSUPPORTED && def_.skip_unsupported_outputs) sum_.recording_skipped = 1;
+      else if (st != TOFU_OK) return context(st, "outputs.recording");
+      recording_.reset(r);
+    }
+    tofu_renderer* renderer = nullptr;
+    if (s_.pictures.on) {
+      st = tofu_renderer_create(&s_.pictures.render, &renderer);
+      if (st == TOFU_E_UNSUPPORTED && def_.skip_unsupported_outputs) sum_.pictures_skipped = 1;
+      else if (st != TOFU_OK) return context(st, "outputs.pictures");
+    }
+    if (renderer) {
+      renderer_.reset(renderer);
+      if ((st = make_parent(out_path(s_.pictures.prefix) + "_")) != TOFU_OK) return context(st, "outputs.pictures");
+      if (s_.pictures.first) picture_times_.push_back(0.0);
+      for (double t : s_.pictures.times)
+        if (t <= s_.duration + 1e-9) picture_times_.push_back(t);
+      if (s_.pictures.fps > 0)
+        for (uint64_t k = 0; double(k) / s_.pictures.fps <= s_.duration + 1e-9; ++k)
+          picture_times_.push_back(double(k) / s_.pictures.fps);
+      std::sort(picture_times_.begin(), picture_times_.end());
+    }
+    if (s_.summary_file.size() && (st = make_parent(out_path(s_.summary_file))) != TOFU_OK)
+      return context(st, "outputs.summary");
+    return TOFU_OK;
+  }
+
+  tofu_status picture(double t) {
+    const uint8_t* rgba = nullptr;
+    tofu_status st = tofu_renderer_draw(renderer_.get(), world_.get(), s_.has_tool ? &s_.tool : nullptr, &rgba);
+    if (st != TOFU_OK) return context(st, "outputs.pictures");
+    char name[32];
+    std::snprintf(name, sizeof name, "_%04llu.png", (unsigned long long)sum_.pictures_written);
+    const std::string f = out_path(s_.pictures.prefix) + name;
+    if ((st = tofu_renderer_write_png(renderer_.get(), f.c_str())) != TOFU_OK) return context(st, "outputs.pictures");
+    pictures_.push_back({f, t});
+    ++sum_.pictures_written;
+    return TOFU_OK;
+  }
+
+  // Pictures whose time has come (one picture for several times in one tick).
+  tofu_status due_pictures(double t, bool last) {
+    bool due = false;
+    while (next_picture_ < picture_times_.size() && picture_times_[next_picture_] <= t + 1e-9) {
+      due = true;
+      ++next_picture_;
+    }
+    if (last && s_.pictures.last && !(due || last_picture_time_ == t)) due = true;
+    if (!due) return TOFU_OK;
+    last_picture_time_ = t;
+    return picture(t);
+  }
+
+  void csv_row(const tofu_step_report& r) {
+    double p[3] = {0, 0, 0};
+    if (s_.has_tool) tofu_world_get_tool_pose(world_.get(), p, nullptr);
+    std::fprintf(csv_.get(), "%.6f,%llu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%zu,%zu\n", r.time,
+                 (unsigned long long)r.tick, p[0], p[1], p[2], r.tool_force[0], r.tool_force[1], r.tool_force[2],
+                 r.tool_force_filtered[0], r.tool_force_filtered[1], r.tool_force_filtered[2], r.contact_count,
+                 r.springs_alive);
+    ++sum_.csv_rows;
+  }
+
+  tofu_status loop() {
+    const double tau = s_.world.time_step;
+    const uint64_t ticks = uint64_t(std::llround(s_.duration / tau));
+    tofu_status st;
+    tofu_step_report r{};
+    tofu_world_get_report(world_.get(), &r);
+    if (recording_ && (st = tofu_recording_add_frame(recording_.get(), world_.get(), 1, nullptr)) != TOFU_OK)
+      return context(st, "outputs.recording");
+    if (renderer_ && (st = due_pictures(0.0, false)) != TOFU_OK) return st;
+    if (csv_) csv_row(r);
+    bool checkpoint_done = !s_.checkpoint.on;
+    double peak_norm = -1;
+    const double t0 = now();
+    double last_progress = t0;
+    for (uint64_t k = 1; k <= ticks; ++k) {
+      const double t = double(k) * tau;
+      if (s_.motion == TOFU_SCENE_MOTION_WAYPOINTS) {
+        double p[3], q[4];
+        pose_at(s_, t, p, q);
+        if ((st = tofu_world_set_tool_pose(world_.get(), p, q)) != TOFU_OK) return context(st, "motion");
+      } else if (s_.motion == TOFU_SCENE_MOTION_DEVICE) {
+        tofu_device_state ds{};
+        ds.struct_size = sizeof ds;
+        st = tofu_device_read_state(device_.get(), &ds);
+        if (st != TOFU_OK && st != TOFU_E_DEVICE) return context(st, "motion: device read");
+        if ((st = tofu_world_set_tool_pose(world_.get(), ds.position, ds.orientation)) != TOFU_OK)
+          return context(st, "motion: device pose");
+      }
+      if ((st = tofu_world_step(world_.get(), 1)) != TOFU_OK) {
+        const std::string why = tofu_last_error();
+        return fail(st, "at t = %.3f s: %s", t, why.c_str());
+      }
+      tofu_world_get_report(world_.get(), &r);
+      sum_.ticks = r.tick;
+      sum_.sim_time = r.time;
+      if (r.springs_cut_last_tick) {
+        if (sum_.springs_cut == 0) sum_.first_cut_time = r.time;
+        sum_.springs_cut += r.springs_cut_last_tick;
+      }
+      const double* f = r.tool_force_filtered;
+      const double norm = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+      if (norm > peak_norm) {
+        peak_norm = norm;
+        std::memcpy(sum_.peak_force, f, sizeof sum_.peak_force);
+      }
+      sum_.peak_force_y = std::max(sum_.peak_force_y, f[1]);
+      if (device_ && s_.send_force) {
+        const double out[3] = {f[0] * s_.force_scale, f[1] * s_.force_scale, f[2] * s_.force_scale};
+        tofu_device_write_force(device_.get(), out);  // safety is the host's; errors are counted there
+      }
+      if (csv_ && (k % s_.force_csv.every == 0 || k == ticks)) csv_row(r);
+      if (recording_ && (st = tofu_recording_add_frame(recording_.get(), world_.get(), k == ticks, nullptr)) != TOFU_OK)
+        return context(st, "outputs.recording");
+      if (renderer_ && (st = due_pictures(r.time, k == ticks)) != TOFU_OK) return st;
+      if (!checkpoint_done && (s_.checkpoint.time >= 0 ? r.time + 1e-9 >= s_.checkpoint.time : k == ticks)) {
+        checkpoint_done = true;
+        const std::string cf = out_path(s_.checkpoint.file);
+        if ((st = make_parent(cf)) == TOFU_OK) st = tofu_world_save(world_.get(), cf.c_str());
+        if (st == TOFU_E_UNSUPPORTED && def_.skip_unsupported_outputs) sum_.checkpoint_skipped = 1;
+        else if (st != TOFU_OK) return context(st, "outputs.checkpoint");
+      }
+      if (def_.progress && (k % 64 == 0 || k == ticks)) {
+        const double wall = now();
+        if (wall - last_progress >= def_.progress_interval || k == ticks) {
+          last_progress = wall;
+          def_.progress(def_.user, k, ticks, r.time, double(k) / std::max(wall - t0, 1e-9));
+        }
+      }
+    }
+    sum_.wall_seconds = now() - t0;
+    sum_.ticks_per_second = sum_.wall_seconds > 0 ? double(sum_.ticks) / sum_.wall_seconds : 0;
+    std::memcpy(sum_.final_force, r.tool_force_filtered, sizeof sum_.final_force);
+    tofu_world_fragment_count(world_.get(), &sum_.fragments);
+    if (recording_) {
+      sum_.frames_recorded = tofu_recording_frame_count(recording_.get());
+      st = tofu_recording_close(recording_.release());
+      if (st != TOFU_OK) return context(st, "outputs.recording");
+    }
+    if (csv_) {
+      if (std::fflush(csv_.get()) != 0) return fail(TOFU_E_IO, "outputs.force_csv: write failed");
+      csv_.reset();
+    }
+    if (!s_.summary_file.empty()) return write_summary();
+    return TOFU_OK;
+  }
+
+  tofu_status write_summary() {
+    using json = nlohmann::ordered_json;  // keys in the order written
+    json j;
+    j["scene"] = s_.name;
+    j["library_version"] = tofu_version();
+    j["mesh"] = {{"nodes", sum_.node_count}, {"surface_nodes", sum_.surface_node_count},
+                 {"springs", sum_.spring_count}, {"tets", sum_.tet_count}};
+    j["ticks"] = sum_.ticks;
+    j["sim_time_s"] = sum_.sim_time;
+    j["wall_seconds"] = sum_.wall_seconds;
+    j["ticks_per_second"] = sum_.ticks_per_second;
+    j["springs_cut"] = sum_.springs_cut;
+    j["first_cut_time_s"] = sum_.first_cut_time;
+    j["fragments"] = sum_.fragments;
+    j["peak_force_N"] = {sum_.peak_force[0], sum_.peak_force[1], sum_.peak_force[2]};
+    j["peak_force_y_N"] = sum_.peak_force_y;
+    j["final_force_N"] = {sum_.final_force[0], sum_.final_force[1], sum_.final_force[2]};
+    json outputs = json::object();
+    if (s_.force_csv.on) outputs["force_csv"] = out_path(s_.force_csv.file);
+    if (recording_ || sum_.frames_recorded) outputs["recording"] = out_path(s_.recording.file);
+    if (s_.checkpoint.on && !sum_.checkpoint_skipped) outputs["checkpoint"] = out_path(s_.checkpoint.file);
+    json pics = json::array();
+    for (const auto& p : pictures_) pics.push_back({{"file", p.first}, {"time_s", p.second}});
+    outputs["pictures"] = pics;
+    j["outputs"] = outputs;
+    const std::string f = out_path(s_.summary_file);
+    std::ofstream o(f);
+    o << j.dump(2) << "\n";
+    if (!o) return fail(TOFU_E_IO, "outputs.summary: cannot write %s", f.c_str());
+    return TOFU_OK;
+  }
+
+  const tofu_scene& s_;
+  const tofu_scene_run_def& def_;
+  tofu_scene_summary& sum_;
+  std::unique_ptr<tofu_mesh, MeshFree> mesh_;
+  std::unique_ptr<tofu_world, WorldFree> world_;  // destroyed before the mesh
+  std::unique_ptr<tofu_device, DeviceFree> device_;
+  std::unique_ptr<tofu_recording, RecordingFree> recording_;
+  std::unique_ptr<tofu_renderer, RendererFree> renderer_;
+  std::unique_ptr<std::FILE, FileClose> csv_;
+  std::vector<double> picture_times_;
+  size_t next_picture_ = 0;
+  double last_picture_time_ = -1;
+  std::vector<std::pair<std::string, double>> pictures_;
+};
+
+}  // namespace
+}  // namespace tofu::scene
+
+extern "C" tofu_scene_run_def tofu_scene_run_def_default(void) {
+  tofu_scene_run_def d{};
+  d.struct_size = sizeof d;
+  d.progress_interval = 0.1;
+  return d;
+}
+
+extern "C" tofu_status tofu_scene_run(const tofu_scene* scene, const tofu_scene_run_def* def,
+                                      tofu_scene_summary* out) {
+  using tofu::fail;
+  if (!scene) return fail(TOFU_E_INVALID_ARGUMENT, "scene is NULL");
+  tofu_scene_run_def d = tofu_scene_run_def_default();
+  if (def) {
+    if (def->struct_size < sizeof(tofu_scene_run_def))
+      return fail(TOFU_E_INVALID_ARGUMENT, "def->struct_size is %u, expected %zu: start from tofu_scene_run_def_default()",
+                  def->struct_size, sizeof(tofu_scene_run_def));
+    d = *def;
+    if (!(d.progress_interval >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "progress_interval must be >= 0 s");
+  }
+  tofu_scene_summary sum{};
+  sum.struct_size = sizeof sum;
+  sum.first_cut_time = -1;
+  tofu_status st;
+  TOFU_GUARD_BEGIN
+  tofu::scene::Run run(*scene, d, sum);
+  st = run.go();
+  TOFU_GUARD_END
+  if (out) *out = sum;
+  return st;
+}

@@ -1,0 +1,54 @@
+"""Devices and the real-time runner through the plugin shipped in the package."""
+
+import time
+
+import numpy as np
+import pytest
+
+import libtofu
+
+PRESS = {"mode": "script", "press": {"start": [0, 0.031, 0], "speed": 0.001, "depth": 0.031}}
+
+
+def test_simulated_device_is_listed_and_scripted():
+    names = [p.name for p in libtofu.Device.list()]
+    assert "simulated" in names
+    with libtofu.Device.open("simulated", config=PRESS) as dev:
+        assert dev.name == "simulated"
+        assert dev.info.max_force > 0
+        dev.start()
+        first = dev.read_state()
+        for _ in range(99):
+            s = dev.read_state()
+        assert first.position == pytest.approx((0, 0.031, 0))
+        assert s.position[1] == pytest.approx(0.031 - 0.001 * s.timestamp, abs=1e-9)
+        dev.write_force((0, 100.0, 0))  # clamped to max_force, counted
+        assert dev.stats.clamped_forces == 1
+        with pytest.raises(libtofu.InvalidArgument):
+            dev.write_force((0, float("inf"), 0))
+        dev.stop()
+
+
+def test_runner_drives_world_and_device():
+    mesh = libtofu.Mesh.box(size=(0.02, 0.02, 0.02), spacing=0.0034)
+    world = libtofu.World(mesh)
+    world.tool = libtofu.Tool.round_stick()
+    with libtofu.Device.open("simulated", config=PRESS) as dev:
+        with libtofu.Runner(world, dev, realtime_priority=0) as runner:
+            assert runner.running
+            time.sleep(0.3)
+            with pytest.raises(libtofu.StateError, match="Runner"):
+                world.step(1)
+            with pytest.raises(libtofu.StateError):
+                dev.read_state()
+            snap = runner.snapshot()
+            assert snap.tick > 0
+            assert snap.positions.shape == (world.node_count, 3)
+            assert np.all(np.isfinite(snap.positions))
+            assert snap.spring_alive.shape == (world.spring_count,)
+            assert all(np.isfinite(snap.force_sent))
+        assert not runner.running
+        stats = runner.stats
+        assert stats.ticks > 100
+        assert runner.last_error == ""
+        world.step(1)  # the world is the host's again

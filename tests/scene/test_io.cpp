@@ -1,0 +1,391 @@
+// HDF5 recordings read back through the C API, a killed writer's file,
+// checkpoints that resume bit for bit, and bad files that never crash.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "scene_test_helpers.h"
+
+#ifdef TOFU_TEST_HAVE_HDF5
+#include <hdf5.h>
+#endif
+
+namespace {
+
+using namespace scene_test;
+
+#ifdef TOFU_TEST_HAVE_HDF5
+
+struct RecordingClose {
+  void operator()(tofu_recording_reader* r) const { tofu_recording_reader_close(r); }
+};
+using ReaderPtr = std::unique_ptr<tofu_recording_reader, RecordingClose>;
+
+ReaderPtr open_reader(const std::string& path) {
+  tofu_recording_reader* r = nullptr;
+  EXPECT_EQ(tofu_recording_open(path.c_str(), &r), TOFU_OK) << tofu_last_error();
+  return ReaderPtr(r);
+}
+
+TEST(Recording, FramesAtTheRateReadBackExactly) {
+  MeshPtr mesh = cube(0.005);
+  WorldPtr w = world(mesh.get());
+  const tofu_tool_def stick = tofu_tool_round_stick();
+  ASSERT_EQ(tofu_world_set_tool(w.get(), &stick), TOFU_OK);
+  const std::string dir = work_dir("recording_rate");
+  const std::string path = dir + "/r.h5";
+  tofu_recording_def d = tofu_recording_def_default();
+  d.rate = 100;  // every 10th tick
+  d.compression = 6;
+  tofu_recording* rec = nullptr;
+  ASSERT_EQ(tofu_recording_create(path.c_str(), w.get(), &d, &rec), TOFU_OK) << tofu_last_error();
+  const size_t n = tofu_world_node_count(w.get());
+  tofu_mesh_info info{};
+  tofu_mesh_get_info(mesh.get(), &info);
+  std::vector<std::vector<double>> kept_positions;
+  std::vector<tofu_step_report> kept_reports;
+  int written = 0;
+  const double start[3] = {0, 0.031, 0};
+  ASSERT_EQ(tofu_world_set_tool_pose(w.get(), start, nullptr), TOFU_OK);
+  ASSERT_EQ(tofu_recording_add_frame(rec, w.get(), 0, &written), TOFU_OK);
+  EXPECT_EQ(written, 1);  // the first call always writes
+  kept_positions.emplace_back(tofu_world_positions(w.get()), tofu_world_positions(w.get()) + 3 * n);
+  kept_reports.push_back({});
+  tofu_world_get_report(w.get(), &kept_reports.back());
+  for (uint32_t t = 0; t < 300; ++t) {
+    press(w.get(), t, t + 1, 0.02);
+    ASSERT_EQ(tofu_recording_add_frame(rec, w.get(), 0, &written), TOFU_OK) << tofu_last_error();
+    if (written) {
+      kept_positions.emplace_back(tofu_world_positions(w.get()), tofu_world_positions(w.get()) + 3 * n);
+      kept_reports.push_back({});
+      tofu_world_get_report(w.get(), &kept_reports.back());
+    }
+  }
+  EXPECT_EQ(tofu_recording_frame_count(rec), 31u);  // t = 0, 0.01, ..., 0.30
+  ASSERT_EQ(tofu_recording_close(rec), TOFU_OK) << tofu_last_error();
+  EXPECT_TRUE(std::filesystem::exists(path + ".xmf"));
+  EXPECT_NE(read_text(path + ".xmf").find("/frames/positions"), std::string::npos);
+
+  ReaderPtr r = open_reader(path);
+  ASSERT_TRUE(r);
+  tofu_recording_info ri{};
+  ASSERT_EQ(tofu_recording_get_info(r.get(), &ri), TOFU_OK);
+  EXPECT_EQ(ri.node_count, n);
+  EXPECT_EQ(ri.spring_count, info.spring_count);
+  EXPECT_EQ(ri.tet_count, info.tet_count);
+  EXPECT_EQ(ri.frame_count, 31u);
+  EXPECT_EQ(ri.library_version, tofu_version());
+  EXPECT_DOUBLE_EQ(ri.rate, 100);
+  EXPECT_DOUBLE_EQ(ri.time_step, 0.001);
+  std::vector<double> rest(3 * n);
+  std::vector<uint32_t> springs(2 * info.spring_count), tets(4 * info.tet_count);
+  std::vector<uint8_t> flags(n);
+  ASSERT_EQ(tofu_recording_read_mesh(r.get(), rest.data(), springs.data(), tets.data(), flags.data()), TOFU_OK);
+  EXPECT_EQ(0, std::memcmp(rest.data(), tofu_mesh_rest_positions(mesh.get()), rest.size() * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(tets.data(), tofu_mesh_tets(mesh.get()), tets.size() * sizeof(uint32_t)));
+  std::vector<double> x(3 * n);
+  std::vector<uint8_t> alive(info.spring_count);
+  for (uint64_t k = 0; k < ri.frame_count; ++k) {
+    tofu_recording_frame f{};
+    f.struct_size = sizeof f;
+    f.positions = x.data();
+    f.spring_alive = alive.data();
+    ASSERT_EQ(tofu_recording_read_frame(r.get(), k, &f), TOFU_OK) << tofu_last_error();
+    EXPECT_EQ(f.time, kept_reports[k].time);
+    EXPECT_EQ(f.tick, kept_reports[k].tick);
+    EXPECT_EQ(0, std::memcmp(x.data(), kept_positions[k].data(), x.size() * sizeof(double))) << k;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(f.force[i], kept_reports[k].tool_force[i]);
+      EXPECT_EQ(f.force_filtered[i], kept_reports[k].tool_force_filtered[i]);
+    }
+    EXPECT_DOUBLE_EQ(f.tool_orientation[0], 1.0);
+  }
+  tofu_recording_frame f{};
+  f.struct_size = sizeof f;
+  EXPECT_EQ(tofu_recording_read_frame(r.get(), 31, &f), TOFU_E_INVALID_ARGUMENT);
+}
+
+TEST(Recording, KilledWriterLeavesTheFlushedFrames) {
+  MeshPtr mesh = cube(0.006);
+  const std::string dir = work_dir("recording_killed");
+  const std::string path = dir + "/killed.h5";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {  // the writer: 25 frames, flushed every 10, then killed
+    WorldPtr w = world(mesh.get());
+    tofu_recording_def d = tofu_recording_def_default();
+    d.rate = 0;
+    d.flush_every = 10;
+    tofu_recording* rec = nullptr;
+    if (tofu_recording_create(path.c_str(), w.get(), &d, &rec) != TOFU_OK) _exit(2);
+    for (int k = 0; k < 25; ++k) {
+      tofu_world_step(w.get(), 1);
+      if (tofu_recording_add_frame(rec, w.get(), 0, nullptr) != TOFU_OK) _exit(3);
+    }
+    _exit(0);  // no close, no flush: as if killed
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  ReaderPtr r = open_reader(path);
+  ASSERT_TRUE(r);
+  tofu_recording_info ri{};
+  tofu_recording_get_info(r.get(), &ri);
+  EXPECT_GE(ri.frame_count, 20u);
+  EXPECT_LE(ri.frame_count, 25u);
+  std::vector<double> x(3 * ri.node_count);
+  for (uint64_t k = 0; k < ri.frame_count; ++k) {
+    tofu_recording_frame f{};
+    f.struct_size = sizeof f;
+    f.positions = x.data();
+    ASSERT_EQ(tofu_recording_read_frame(r.get(), k, &f), TOFU_OK) << tofu_last_error();
+    EXPECT_EQ(f.tick, k + 1);
+  }
+}
+
+TEST(Recording, BadArguments) {
+  MeshPtr mesh = cube(0.006);
+  WorldPtr w = world(mesh.get());
+  tofu_recording* rec = nullptr;
+  EXPECT_EQ(tofu_recording_create(nullptr, w.get(), nullptr, &rec), TOFU_E_INVALID_ARGUMENT);
+  EXPECT_EQ(tofu_recording_create("/nonexistent/dir/r.h5", w.get(), nullptr, &rec), TOFU_E_IO);
+  EXPECT_NE(std::string(tofu_last_error()).find("/nonexistent/dir/r.h5"), std::string::npos);
+  tofu_recording_def d = tofu_recording_def_default();
+  d.rate = -1;
+  EXPECT_EQ(tofu_recording_create("/tmp/x.h5", w.get(), &d, &rec), TOFU_E_INVALID_ARGUMENT);
+  d = tofu_recording_def_default();
+  d.compression = 10;
+  EXPECT_EQ(tofu_recording_create("/tmp/x.h5", w.get(), &d, &rec), TOFU_E_INVALID_ARGUMENT);
+  EXPECT_EQ(tofu_recording_add_frame(nullptr, w.get(), 0, nullptr), TOFU_E_INVALID_ARGUMENT);
+  EXPECT_EQ(tofu_recording_close(nullptr), TOFU_OK);
+}
+
+// ------------------------------------------------------------ bad files
+
+void write_file(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+TEST(Recording, BadFilesAreErrorsNotCrashes) {
+  const std::string dir = work_dir("recording_bad");
+  tofu_recording_reader* r = nullptr;
+  EXPECT_EQ(tofu_recording_open((dir + "/missing.h5").c_str(), &r), TOFU_E_IO);
+  write_file(dir + "/text.h5", "this is not HDF5\n");
+  EXPECT_EQ(tofu_recording_open((dir + "/text.h5").c_str(), &r), TOFU_E_PARSE);
+  EXPECT_NE(std::string(tofu_last_error()).find("not an HDF5 file"), std::string::npos);
+
+  // A good recording, then damaged copies of it.
+  MeshPtr mesh = cube(0.006);
+  WorldPtr w = world(mesh.get());
+  const std::string good = dir + "/good.h5";
+  tofu_recording* rec = nullptr;
+  tofu_recording_def d = tofu_recording_def_default();
+  d.rate = 0;
+  d.compression = 0;
+  ASSERT_EQ(tofu_recording_create(good.c_str(), w.get(), &d, &rec), TOFU_OK);
+  for (int k = 0; k < 5; ++k) {
+    tofu_world_step(w.get(), 1);
+    tofu_recording_add_frame(rec, w.get(), 0, nullptr);
+  }
+  ASSERT_EQ(tofu_recording_close(rec), TOFU_OK);
+  const std::string bytes = read_text(good);
+  for (double cut : {0.9, 0.5, 0.1, 0.01}) {
+    const std::string p = dir + "/truncated.h5";
+    write_file(p, bytes.substr(0, size_t(double(bytes.size()) * cut)));
+    const tofu_status st = tofu_recording_open(p.c_str(), &r);
+    if (st == TOFU_OK) {  // the header survived: reading the frames must fail cleanly
+      tofu_recording_info ri{};
+      tofu_recording_get_info(r, &ri);
+      std::vector<double> x(3 * ri.node_count);
+      bool failed = false;
+      for (uint64_t k = 0; k < ri.frame_count; ++k) {
+        tofu_recording_frame f{};
+        f.struct_size = sizeof f;
+        f.positions = x.data();
+        const tofu_status fs = tofu_recording_read_frame(r, k, &f);
+        if (fs != TOFU_OK) {
+          EXPECT_TRUE(fs == TOFU_E_IO || fs == TOFU_E_PARSE) << tofu_status_string(fs);
+          failed = true;
+        }
+      }
+      (void)failed;
+      tofu_recording_reader_close(r);
+    } else {
+      EXPECT_TRUE(st == TOFU_E_IO || st == TOFU_E_PARSE) << cut << ": " << tofu_status_string(st);
+      EXPECT_STRNE(tofu_last_error(), "");
+    }
+  }
+  // Wrong layout: an HDF5 file with the format tag but positions of the wrong shape.
+  const std::string wrong = dir + "/wrong_shape.h5";
+  {
+    hid_t f = H5Fcreate(wrong.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, 15);
+    hid_t a = H5Acreate2(f, "tofu_format", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, t, "tofu-recording");
+    H5Aclose(a);
+    const uint32_t one = 1;
+    a = H5Acreate2(f, "format_version", H5T_STD_U32LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_UINT32, &one);
+    H5Aclose(a);
+    for (const char* name : {"library_version"}) {
+      a = H5Acreate2(f, name, H5T_STD_U32LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+      H5Awrite(a, H5T_NATIVE_UINT32, &one);
+      H5Aclose(a);
+    }
+    const double v = 0.001;
+    for (const char* name : {"time_step", "frame_rate"}) {
+      a = H5Acreate2(f, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
+      H5Awrite(a, H5T_NATIVE_DOUBLE, &v);
+      H5Aclose(a);
+    }
+    hid_t g = H5Gcreate2(f, "mesh", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[2] = {4, 2};  // rest positions must be (n, 3)
+    hid_t ds = H5Screate_simple(2, dims, nullptr);
+    hid_t d2 = H5Dcreate2(g, "rest_positions", H5T_IEEE_F64LE, ds, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dclose(d2);
+    H5Sclose(ds);
+    H5Gclose(g);
+    H5Tclose(t);
+    H5Sclose(sp);
+    H5Fclose(f);
+  }
+  EXPECT_EQ(tofu_recording_open(wrong.c_str(), &r), TOFU_E_PARSE);
+  EXPECT_NE(std::string(tofu_last_error()).find("rest_positions"), std::string::npos) << tofu_last_error();
+  // A checkpoint is not a recording, and the other way round.
+  const std::string ck = dir + "/ck.h5";
+  ASSERT_EQ(tofu_world_save(w.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+  EXPECT_EQ(tofu_recording_open(ck.c_str(), &r), TOFU_E_PARSE);
+  EXPECT_NE(std::string(tofu_last_error()).find("not a libtofu recording"), std::string::npos);
+  EXPECT_EQ(tofu_world_load(w.get(), good.c_str()), TOFU_E_PARSE);
+  EXPECT_NE(std::string(tofu_last_error()).find("not a libtofu checkpoint"), std::string::npos);
+}
+
+// ------------------------------------------------------------ checkpoints
+
+void expect_same_state(tofu_world* a, tofu_world* b, const tofu_mesh* mesh) {
+  const size_t n = tofu_world_node_count(a);
+  tofu_mesh_info info{};
+  tofu_mesh_get_info(mesh, &info);
+  // Every double, bit for bit.
+  EXPECT_EQ(0, std::memcmp(tofu_world_positions(a), tofu_world_positions(b), 3 * n * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(tofu_world_velocities(a), tofu_world_velocities(b), 3 * n * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(tofu_world_spring_alive(a), tofu_world_spring_alive(b), info.spring_count));
+  tofu_step_report ra{}, rb{};
+  tofu_world_get_report(a, &ra);
+  tofu_world_get_report(b, &rb);
+  EXPECT_EQ(ra.tick, rb.tick);
+  EXPECT_EQ(0, std::memcmp(&ra.time, &rb.time, sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(ra.tool_force, rb.tool_force, sizeof ra.tool_force));
+  EXPECT_EQ(0, std::memcmp(ra.tool_force_filtered, rb.tool_force_filtered, sizeof ra.tool_force_filtered));
+  EXPECT_EQ(ra.contact_count, rb.contact_count);
+  EXPECT_EQ(ra.ground_contact_count, rb.ground_contact_count);
+  EXPECT_EQ(ra.springs_alive, rb.springs_alive);
+  EXPECT_EQ(0, std::memcmp(&ra.kinetic_energy, &rb.kinetic_energy, sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(&ra.potential_energy, &rb.potential_energy, sizeof(double)));
+  double pa[3], qa[4], pb[3], qb[4];
+  ASSERT_EQ(tofu_world_get_tool_pose(a, pa, qa), TOFU_OK);
+  ASSERT_EQ(tofu_world_get_tool_pose(b, pb, qb), TOFU_OK);
+  EXPECT_EQ(0, std::memcmp(pa, pb, sizeof pa));
+  EXPECT_EQ(0, std::memcmp(qa, qb, sizeof qa));
+}
+
+TEST(Checkpoint, ResumedRunIsBitIdentical) {
+  MeshPtr mesh = cube();  // the paper's cube
+  const tofu_tool_def stick = tofu_tool_round_stick();
+  WorldPtr a = world(mesh.get());
+  ASSERT_EQ(tofu_world_set_tool(a.get(), &stick), TOFU_OK);
+  // Far enough in to hold contacts, cut springs and fill the force filter.
+  press(a.get(), 0, 900, 0.01);
+  tofu_step_report r{};
+  tofu_world_get_report(a.get(), &r);
+  ASSERT_GT(r.contact_count, 0u);
+  const std::string dir = work_dir("checkpoint_resume");
+  const std::string ck = dir + "/at900.h5";
+  ASSERT_EQ(tofu_world_save(a.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+  press(a.get(), 900, 1500, 0.01);
+  tofu_world_get_report(a.get(), &r);
+  tofu_mesh_info info{};
+  tofu_mesh_get_info(mesh.get(), &info);
+  EXPECT_LT(r.springs_alive, info.spring_count);  // the stick has cut some by now
+
+  WorldPtr b = world(mesh.get());
+  ASSERT_EQ(tofu_world_set_tool(b.get(), &stick), TOFU_OK);
+  ASSERT_EQ(tofu_world_load(b.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+  tofu_step_report rb{};
+  tofu_world_get_report(b.get(), &rb);
+  EXPECT_EQ(rb.tick, 900u);
+  press(b.get(), 900, 1500, 0.01);
+  expect_same_state(a.get(), b.get(), mesh.get());
+}
+
+TEST(Checkpoint, MismatchedWorldsAreRefusedAndLeftUnchanged) {
+  MeshPtr mesh = cube(0.005);
+  const tofu_tool_def stick = tofu_tool_round_stick();
+  WorldPtr a = world(mesh.get());
+  ASSERT_EQ(tofu_world_set_tool(a.get(), &stick), TOFU_OK);
+  press(a.get(), 0, 200, 0.02);
+  const std::string dir = work_dir("checkpoint_mismatch");
+  const std::string ck = dir + "/ck.h5";
+  ASSERT_EQ(tofu_world_save(a.get(), ck.c_str()), TOFU_OK);
+
+  // No tool set.
+  WorldPtr b = world(mesh.get());
+  const std::vector<double> before(tofu_world_positions(b.get()), tofu_world_positions(b.get()) + 3 * tofu_world_node_count(b.get()));
+  EXPECT_EQ(tofu_world_load(b.get(), ck.c_str()), TOFU_E_STATE);
+  EXPECT_NE(std::string(tofu_last_error()).find("tofu_world_set_tool"), std::string::npos) << tofu_last_error();
+  EXPECT_EQ(0, std::memcmp(before.data(), tofu_world_positions(b.get()), before.size() * sizeof(double)));
+  // Another tool.
+  const tofu_tool_def square = tofu_tool_square_stick();
+  ASSERT_EQ(tofu_world_set_tool(b.get(), &square), TOFU_OK);
+  EXPECT_EQ(tofu_world_load(b.get(), ck.c_str()), TOFU_E_STATE);
+  EXPECT_NE(std::string(tofu_last_error()).find("tool shape"), std::string::npos) << tofu_last_error();
+  // Another def.
+  tofu_world_def def = tofu_world_def_default();
+  def.material.spring_k = 40;
+  WorldPtr c = world(mesh.get(), def);
+  ASSERT_EQ(tofu_world_set_tool(c.get(), &stick), TOFU_OK);
+  EXPECT_EQ(tofu_world_load(c.get(), ck.c_str()), TOFU_E_STATE);
+  EXPECT_NE(std::string(tofu_last_error()).find("material.spring_k"), std::string::npos) << tofu_last_error();
+  // Another mesh.
+  MeshPtr other = cube(0.006);
+  WorldPtr e = world(other.get());
+  ASSERT_EQ(tofu_world_set_tool(e.get(), &stick), TOFU_OK);
+  EXPECT_EQ(tofu_world_load(e.get(), ck.c_str()), TOFU_E_STATE);
+  EXPECT_NE(std::string(tofu_last_error()).find("another mesh"), std::string::npos) << tofu_last_error();
+  // Bad files.
+  EXPECT_EQ(tofu_world_load(e.get(), (dir + "/missing.h5").c_str()), TOFU_E_IO);
+  write_file(dir + "/junk.h5", std::string(1000, 'x'));
+  EXPECT_EQ(tofu_world_load(e.get(), (dir + "/junk.h5").c_str()), TOFU_E_PARSE);
+  const std::string bytes = read_text(ck);
+  for (double cut : {0.95, 0.7, 0.3, 0.05}) {
+    write_file(dir + "/cut.h5", bytes.substr(0, size_t(double(bytes.size()) * cut)));
+    WorldPtr f = world(mesh.get());
+    ASSERT_EQ(tofu_world_set_tool(f.get(), &stick), TOFU_OK);
+    const tofu_status st = tofu_world_load(f.get(), (dir + "/cut.h5").c_str());
+    EXPECT_TRUE(st == TOFU_E_IO || st == TOFU_E_PARSE) << cut << ": " << tofu_status_string(st) << " " << tofu_last_error();
+  }
+  EXPECT_EQ(tofu_world_save(nullptr, ck.c_str()), TOFU_E_INVALID_ARGUMENT);
+  EXPECT_EQ(tofu_world_save(a.get(), "/nonexistent/dir/ck.h5"), TOFU_E_IO);
+  EXPECT_EQ(tofu_world_load(a.get(), nullptr), TOFU_E_INVALID_ARGUMENT);
+}
+
+#else  // !TOFU_TEST_HAVE_HDF5
+
+TEST(Recording, UnsupportedWithoutHdf5) {
+  MeshPtr mesh = cube(0.006);
+  WorldPtr w = world(mesh.get());
+  tofu_recording* rec = nullptr;
+  EXPECT_EQ(tofu_recording_create("/tmp/x.h5", w.get(), nullptr, &rec), TOFU_E_UNSUPPORTED);
+  EXPECT_NE(std::string(tofu_last_error()).find("libhdf5-dev"), std::string::npos);
+  EXPECT_EQ(tofu_world_save(w.get(), "/tmp/x.h5"), TOFU_E_UNSUPPORTED);
+}
+
+#endif
+
+}  // namespace
