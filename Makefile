@@ -7,7 +7,7 @@ BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build demo test bench clean python
+.PHONY: all deps configure build demo test bench clean python tsan asan fuzz fuzz-long fuzz-build
 
 all: build
 
@@ -42,6 +42,47 @@ python: deps
 	@$(VENV)/bin/python -m pip install -q --disable-pip-version-check pytest numpy "scikit-build-core>=0.10" "pybind11>=2.12"
 	@CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(VENV)/bin/python -m pip install -q --disable-pip-version-check \
 	  --no-build-isolation ./bindings/python
+
+# Sanitizer configurations, each in its own build folder (CI runs tsan):
+#   make tsan   the devices and the real-time runner under ThreadSanitizer
+#   make asan   the whole C/C++ suite under AddressSanitizer + UBSan
+SANITIZER_ARGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOFU_BUILD_BENCH=OFF -DTOFU_BUILD_EXAMPLES=OFF \
+  -DTOFU_WITH_SWIG=OFF
+tsan: deps
+	@cmake -S . -B build-tsan $(SANITIZER_ARGS) -DTOFU_WITH_HDF5=OFF -DTOFU_WITH_OSMESA=OFF \
+	  -DCMAKE_C_FLAGS=-fsanitize=thread -DCMAKE_CXX_FLAGS=-fsanitize=thread > build-tsan.configure.log 2>&1 \
+	  || { cat build-tsan.configure.log; exit 1; }
+	@cmake --build build-tsan -j$(JOBS) > build-tsan.build.log 2>&1 \
+	  || { tail -40 build-tsan.build.log; exit 1; }
+	@cd build-tsan && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+	  ctest --output-on-failure -R '^(Runner|Device|Safety|Simulated)' --timeout 600
+asan: deps
+	@cmake -S . -B build-asan $(SANITIZER_ARGS) \
+	  -DCMAKE_C_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" > build-asan.configure.log 2>&1 \
+	  || { cat build-asan.configure.log; exit 1; }
+	@cmake --build build-asan -j$(JOBS) > build-asan.build.log 2>&1 || { tail -40 build-asan.build.log; exit 1; }
+	@cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j$(JOBS) --timeout 900
+
+# libFuzzer targets (fuzz/, docs/reliability.md), clang with ASan+UBSan on the
+# library, the plugins and the targets, in build-fuzz/:
+#   make fuzz        each target for FUZZ_RUNS inputs (CI)
+#   make fuzz-long   each target for FUZZ_TIME seconds, FUZZ_PARALLEL at a time
+# Findings: build-fuzz/fuzz/artifacts/<target>/, a table in build-fuzz/fuzz/summary.tsv.
+FUZZ_RUNS ?= 2000
+FUZZ_TIME ?= 600
+FUZZ_PARALLEL ?= 2
+FUZZ_ARGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOFU_BUILD_FUZZ=ON -DTOFU_BUILD_TESTS=OFF \
+  -DTOFU_BUILD_BENCH=OFF -DTOFU_BUILD_EXAMPLES=OFF -DTOFU_WITH_SWIG=OFF -DTOFU_WITH_OSMESA=OFF \
+  -DTOFU_WARNINGS_AS_ERRORS=OFF
+fuzz-build: deps
+	@CC=clang CXX=clang++ cmake -S . -B build-fuzz $(FUZZ_ARGS) > build-fuzz.configure.log 2>&1 \
+	  || { cat build-fuzz.configure.log; exit 1; }
+	@cmake --build build-fuzz -j$(JOBS) > build-fuzz.build.log 2>&1 || { tail -40 build-fuzz.build.log; exit 1; }
+fuzz: fuzz-build
+	@fuzz/run.sh build-fuzz -runs=$(FUZZ_RUNS)
+fuzz-long: fuzz-build
+	@fuzz/run.sh --parallel $(FUZZ_PARALLEL) build-fuzz -max_total_time=$(FUZZ_TIME)
 
 bench: build
 	@BUILD=$(BUILD) JOBS=$(JOBS) bench/run_all.sh

@@ -25,7 +25,10 @@ struct tofu_renderer {
   // Per-draw scratch, kept to avoid allocating every picture.
   std::vector<float> positions, normals, colors;
   ~tofu_renderer() {
-    if (context) OSMesaDestroyContext(context);
+    if (!context) return;
+    // Unbind first: Mesa keeps the framebuffers of a context destroyed while current.
+    if (OSMesaGetCurrentContext() == context) OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+    OSMesaDestroyContext(context);
   }
 };
 
@@ -284,6 +287,9 @@ extern "C" tofu_status tofu_renderer_draw(tofu_renderer* r, tofu_world* w, const
   if (d.draw_tool && tool && w->tool.shape && w->tool.placed) tool_triangles(*tool, mesh, d.tool_color, w->tool.pose);
   draw_arrays(r->positions, r->normals, r->colors);
   glFinish();
+  // Leave no context current on the caller's thread (one renderer per
+  // thread at a time, and a clean destroy).
+  OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
   r->drawn = true;
   if (rgba) *rgba = r->rgba.data();
   return TOFU_OK;
