@@ -29,6 +29,14 @@ struct ImplicitSolver {
 
 void destroy_implicit_solver(ImplicitSolver* s) { delete s; }
 
+size_t implicit_solver_bytes(const ImplicitSolver& s) {
+  const size_t matrix = size_t(s.matrix.nonZeros()) * (sizeof(double) + sizeof(int)) +
+                        size_t(s.matrix.outerSize() + 1) * sizeof(int);
+  const size_t vectors = size_t(s.rhs.size() + s.dv.size() + s.kv.size()) * sizeof(double);
+  const size_t blocks = (s.diag.capacity() + s.upper.capacity() + s.lower.capacity()) * sizeof(int);
+  return matrix + vectors + blocks;  // (the preconditioner's diagonal: one more vector)
+}
+
 namespace {
 
 int entry(const SparseMatrix& m, int row, int col) {

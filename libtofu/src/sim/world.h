@@ -55,6 +55,7 @@ struct ExponentialConstants {
 // integrator allocates it.
 struct ImplicitSolver;
 void destroy_implicit_solver(ImplicitSolver*);
+size_t implicit_solver_bytes(const ImplicitSolver&);
 struct ImplicitSolverDeleter {
   void operator()(ImplicitSolver* s) const { destroy_implicit_solver(s); }
 };

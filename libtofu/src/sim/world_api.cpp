@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "sim/visible_surface.h"
 #include "sim/world.h"
 
 namespace {
@@ -241,7 +242,10 @@ extern "C" size_t tofu_world_memory_bytes(const tofu_world* w) {
          bytes_of(k.decay) + bytes_of(k.velocity_to_position) + bytes_of(k.force_to_velocity) +
          bytes_of(k.force_to_position) + bytes_of(w->damping_decay) + bytes_of(w->cut_length_squared) + bytes_of(w->contacts) +
          bytes_of(w->force_history) + bytes_of(b.positions) + bytes_of(b.velocities) +
-         bytes_of(b.spring_alive) + bytes_of(b.contacts) + bytes_of(b.hold);
+         bytes_of(b.spring_alive) + bytes_of(b.contacts) + bytes_of(b.hold) +
+         (w->xpbd ? bytes_of(w->xpbd->previous) + bytes_of(w->xpbd->lambda) : 0) +
+         (w->implicit ? tofu::implicit_solver_bytes(*w->implicit) : 0) +
+         (w->visible_surface ? w->visible_surface->memory_bytes() : 0);
 }
 
 extern "C" tofu_status tofu_world_set_state(tofu_world* w, const double* positions,
