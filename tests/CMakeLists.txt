@@ -16,6 +16,12 @@ target_compile_options(tofu_c99_test PRIVATE -Wall -Wextra -Werror -pedantic)
 target_link_libraries(tofu_c99_test PRIVATE tofu::tofu m)
 add_test(NAME c99_api COMMAND tofu_c99_test)
 
+# The AVX2 and scalar paths of the tick give the same bits.
+add_executable(tofu_state_hash c99/state_hash.c)
+target_link_libraries(tofu_state_hash PRIVATE tofu::tofu)
+add_test(NAME simd_matches_scalar
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tofu_state_hash> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_simd.cmake)
+
 # Only tofu_* symbols leave libtofu.so.
 add_test(NAME exported_symbols
   COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:tofu> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.cmake)
@@ -37,4 +43,9 @@ endif()
 # Scenes, tofu-run, recordings, checkpoints and pictures (issue 5).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scene/CMakeLists.txt)
   add_subdirectory(scene)
+endif()
+
+# The bad input catalogue (issue 8): one malformed input per class.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/CMakeLists.txt)
+  add_subdirectory(bad_inputs)
 endif()

@@ -5,14 +5,9 @@
 // CPU has it, with the same operations in the same order as the scalar
 // loop, and the energy is summed spring by spring: both give the same bits.
 #include <cmath>
-#include <cstdlib>
 
+#include "sim/simd.h"
 #include "sim/world.h"
-
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define TOFU_HAVE_AVX2_KERNEL 1
-#endif
 
 namespace tofu {
 namespace {
@@ -52,18 +47,10 @@ void cut_scalar(CutPass& p, size_t first, size_t last) {
 #if defined(TOFU_HAVE_AVX2_KERNEL)
 template <bool kEnergy>
 __attribute__((target("avx2"))) size_t cut_avx2(CutPass& p, size_t count) {
-  const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
   size_t e = 0;
   for (; e + 4 <= count; e += 4) {
-    __m256d sq[4];
-    for (int j = 0; j < 4; ++j) {
-      const double* a = p.x + 3 * size_t(p.ends[2 * (e + j)]);
-      const double* b = p.x + 3 * size_t(p.ends[2 * (e + j) + 1]);
-      const __m256d d = _mm256_sub_pd(_mm256_maskload_pd(b, xyz), _mm256_maskload_pd(a, xyz));
-      sq[j] = _mm256_mul_pd(d, d);
-    }
-    const __m256d t01 = _mm256_hadd_pd(sq[0], sq[1]), t23 = _mm256_hadd_pd(sq[2], sq[3]);
-    const __m256d len2 = _mm256_add_pd(_mm256_permute2f128_pd(t01, t23, 0x20), _mm256_permute2f128_pd(t01, t23, 0x31));
+    __m256d d[4];
+    const __m256d len2 = spring_vectors(p.x, p.ends, e, d);
     alignas(32) double lengths2[4], energies[4];
     _mm256_store_pd(lengths2, len2);
     if (kEnergy) {  // half_k * stretch * stretch, four at a time; summed in order below
@@ -78,10 +65,6 @@ __attribute__((target("avx2"))) size_t cut_avx2(CutPass& p, size_t count) {
   return e;
 }
 
-bool use_avx2() {
-  static const bool use = __builtin_cpu_supports("avx2") && !std::getenv("TOFU_NO_SIMD");
-  return use;
-}
 #endif
 
 template <bool kEnergy>

@@ -2,12 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define TOFU_HAVE_AVX2_KERNEL 1
-#endif
+#include "sim/simd.h"
 
 namespace tofu {
 namespace {
@@ -43,27 +39,14 @@ void springs_scalar(const SpringPass& p, size_t first, size_t last) {
 }
 
 #if defined(TOFU_HAVE_AVX2_KERNEL)
-// Four springs at a time. Each end's (x, y, z) comes in with one masked load
-// (gathers are slow on CPUs with the GDS microcode fix), so each spring's d
-// is one register; sqrt and the division run four-wide. The same operations
-// in the same order as springs_scalar (no fused multiply-add): both give the
-// same bits.
+// Four springs at a time: sqrt and the division run four-wide, the sums
+// into the nodes one spring at a time in order.
 __attribute__((target("avx2"))) size_t springs_avx2(const SpringPass& p, size_t count) {
-  const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
   const __m256d k = _mm256_set1_pd(p.k), floor = _mm256_set1_pd(kMinLength);
   size_t e = 0;
   for (; e + 4 <= count; e += 4) {
-    __m256d d[4], sq[4];
-    for (int j = 0; j < 4; ++j) {
-      const double* a = p.x + 3 * size_t(p.ends[2 * (e + j)]);
-      const double* b = p.x + 3 * size_t(p.ends[2 * (e + j) + 1]);
-      d[j] = _mm256_sub_pd(_mm256_maskload_pd(b, xyz), _mm256_maskload_pd(a, xyz));  // (dx, dy, dz, 0)
-      sq[j] = _mm256_mul_pd(d[j], d[j]);
-    }
-    // (dx^2 + dy^2) + dz^2 for the four springs, as the scalar loop adds.
-    const __m256d t01 = _mm256_hadd_pd(sq[0], sq[1]), t23 = _mm256_hadd_pd(sq[2], sq[3]);
-    const __m256d len2 = _mm256_add_pd(_mm256_permute2f128_pd(t01, t23, 0x20), _mm256_permute2f128_pd(t01, t23, 0x31));
-    const __m256d len = _mm256_sqrt_pd(len2);
+    __m256d d[4];
+    const __m256d len = _mm256_sqrt_pd(spring_vectors(p.x, p.ends, e, d));
     int packed_alive;
     __builtin_memcpy(&packed_alive, p.alive + e, 4);
     const __m256d alive = _mm256_cvtepi32_pd(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(packed_alive)));
@@ -77,12 +60,6 @@ __attribute__((target("avx2"))) size_t springs_avx2(const SpringPass& p, size_t 
     for (int j = 0; j < 4; ++j) add_spring(p.force, p.ends, e + j, f[j][0], f[j][1], f[j][2]);
   }
   return e;
-}
-
-// TOFU_NO_SIMD=1 in the environment forces the scalar loop (same results).
-bool use_avx2() {
-  static const bool use = __builtin_cpu_supports("avx2") && !std::getenv("TOFU_NO_SIMD");
-  return use;
 }
 #endif
 

@@ -1,0 +1,10 @@
+# The AVX2 kernels and the scalar loops must give the same bits.
+execute_process(COMMAND ${PROGRAM} OUTPUT_VARIABLE simd RESULT_VARIABLE rc1)
+execute_process(COMMAND ${CMAKE_COMMAND} -E env TOFU_NO_SIMD=1 ${PROGRAM} OUTPUT_VARIABLE scalar RESULT_VARIABLE rc2)
+if(NOT rc1 EQUAL 0 OR NOT rc2 EQUAL 0)
+  message(FATAL_ERROR "state_hash failed")
+endif()
+if(NOT simd STREQUAL scalar)
+  message(FATAL_ERROR "SIMD and scalar paths differ: ${simd} vs ${scalar}")
+endif()
+message(STATUS "SIMD and scalar: ${simd}")
