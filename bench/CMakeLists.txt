@@ -39,3 +39,6 @@ target_link_libraries(tofu_bench_capacity PRIVATE tofu_bench_common tofu_warning
 # Peak resident memory of the 1M-spring box.
 add_executable(tofu_peak_memory peak_memory.cpp)
 target_link_libraries(tofu_peak_memory PRIVATE tofu_bench_common tofu_warnings)
+
+# Error against run time of the four integrators (issue 6): bench/accuracy/run.sh.
+add_subdirectory(accuracy)

@@ -162,6 +162,19 @@ TEST(Integrators, StableTimeStepMatchesTheMeasuredBlowUpWithinTenPercent) {
       ASSERT_EQ(tofu_world_stable_time_step(w.get(), &limit), TOFU_OK);
       ASSERT_TRUE(std::isfinite(limit) && limit > 0) << name(integrator) << " alpha " << alpha;
       EXPECT_LT(energy_growth(mesh.get(), def, 0.9 * limit), 1.0) << name(integrator) << " alpha " << alpha << " limit " << limit;
+      if (integrator == TOFU_INTEGRATOR_SYMPLECTIC_EULER) {
+        // Past its limit, symplectic Euler is refused when the world is made.
+        tofu_world_def past = def;
+        past.time_step = 1.1 * limit;
+        tofu_world* refused = nullptr;
+        EXPECT_EQ(tofu_world_create(mesh.get(), &past, &refused), TOFU_E_INVALID_ARGUMENT);
+        EXPECT_EQ(refused, nullptr);
+        EXPECT_NE(std::string(tofu_last_error()).find("stable step"), std::string::npos) << tofu_last_error();
+        past.substeps = 2;  // the remedy the message gives
+        WorldPtr ok = make_world(mesh.get(), past);
+        EXPECT_TRUE(ok);
+        continue;
+      }
       EXPECT_GT(energy_growth(mesh.get(), def, 1.1 * limit), 2.0) << name(integrator) << " alpha " << alpha << " limit " << limit;
     }
   }

@@ -1,9 +1,12 @@
 // Step 3 by extended position-based dynamics (Macklin, Mueller and
-// Chentanez 2016), one substep: predict with gravity and the damping of
-// eq 1 (implicit, as in integrate_symplectic.cpp), then project every live
-// spring as the distance constraint C = |x_b - x_a| - l0 with compliance
-// 1/k, so the stiffness is k whatever the iteration count; velocities are
-// the positions' change. Stuck nodes have zero inverse mass.
+// Chentanez 2016), one substep: predict with gravity, then project every
+// live spring as the distance constraint C = |x_b - x_a| - l0 with
+// compliance 1/k, so the stiffness is k whatever the iteration count; the
+// velocity is the positions' change. The damping of eq 1 is implicit: the
+// node's effective mass is m + c h, so the prediction is damped by
+// d = 1/(1 + c h/m) and the projection uses the inverse mass d/m. That
+// keeps the static equilibrium (the sag under gravity) independent of the
+// damping. Stuck nodes have zero inverse mass.
 #include <cmath>
 
 #include "sim/world.h"
@@ -52,8 +55,8 @@ void integrate_xpbd(tofu_world& w) {
     for (size_t e = 0; e < s; ++e) {
       if (!w.spring_alive[e]) continue;
       const size_t a = mesh.springs[2 * e], b = mesh.springs[2 * e + 1];
-      const double wa = hold[a] == kStuck ? 0.0 : 1.0 / w.masses[a];
-      const double wb = hold[b] == kStuck ? 0.0 : 1.0 / w.masses[b];
+      const double wa = hold[a] == kStuck ? 0.0 : w.damping_decay[a] / w.masses[a];
+      const double wb = hold[b] == kStuck ? 0.0 : w.damping_decay[b] / w.masses[b];
       double* xa = x + 3 * a;
       double* xb = x + 3 * b;
       const double dx = xb[0] - xa[0], dy = xb[1] - xa[1], dz = xb[2] - xa[2];

@@ -103,6 +103,29 @@ double amplification(tofu_integrator integrator, const Mode& m, double h) {
 
 }  // namespace
 
+// The largest stable substep h (not tau) of the world's integrator; +inf
+// for the unconditionally stable ones and for a network with no live spring.
+double stable_substep(const tofu_world& w) {
+  const double unbounded = std::numeric_limits<double>::infinity();
+  const tofu_integrator integrator = w.def.integrator;
+  if (integrator == TOFU_INTEGRATOR_IMPLICIT_EULER || integrator == TOFU_INTEGRATOR_XPBD) return unbounded;
+  const Mode mode = fastest_mode(w);
+  if (!(mode.omega2 > 0)) return unbounded;
+  // Walk h up until the map first amplifies, then bisect that crossing.
+  const double tiny = 1e-3 / std::sqrt(mode.omega2);
+  double lo = tiny, hi = tiny;
+  while (amplification(integrator, mode, hi) <= 1 + 1e-12) {
+    lo = hi;
+    hi *= 1.05;
+    if (hi > 1e6) return unbounded;
+  }
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (amplification(integrator, mode, mid) <= 1 + 1e-12 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 }  // namespace tofu
 
 extern "C" tofu_status tofu_world_stable_time_step(const tofu_world* w, double* out) {
@@ -110,32 +133,7 @@ extern "C" tofu_status tofu_world_stable_time_step(const tofu_world* w, double* 
   if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
   if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
   TOFU_GUARD_BEGIN
-  const tofu_integrator integrator = w->def.integrator;
-  if (integrator == TOFU_INTEGRATOR_IMPLICIT_EULER || integrator == TOFU_INTEGRATOR_XPBD) {
-    *out = std::numeric_limits<double>::infinity();
-    return TOFU_OK;
-  }
-  const Mode mode = fastest_mode(*w);
-  if (!(mode.omega2 > 0)) {  // no live spring: nothing oscillates
-    *out = std::numeric_limits<double>::infinity();
-    return TOFU_OK;
-  }
-  // Walk h up until the map first amplifies, then bisect that crossing.
-  const double tiny = 1e-3 / std::sqrt(mode.omega2);
-  double lo = tiny, hi = tiny;
-  while (amplification(integrator, mode, hi) <= 1 + 1e-12) {
-    lo = hi;
-    hi *= 1.05;
-    if (hi > 1e6) {
-      *out = std::numeric_limits<double>::infinity();
-      return TOFU_OK;
-    }
-  }
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (amplification(integrator, mode, mid) <= 1 + 1e-12 ? lo : hi) = mid;
-  }
-  *out = lo * w->def.substeps;
+  *out = stable_substep(*w) * w->def.substeps;
   return TOFU_OK;
   TOFU_GUARD_END
 }

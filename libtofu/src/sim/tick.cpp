@@ -70,8 +70,11 @@ long first_non_finite(const std::vector<double>& a) {
 //    catches a slow blow-up that grows a few percent a tick. Not for XPBD,
 //    whose projections turn a contact's push into motion without regard
 //    for energy (it is unconditionally stable: the other tests hold).
-// Symplectic Euler is exempt (its true energy swings by a factor
-// (1 + w h/2)/(1 - w h/2) in a stable run); the non-finite test still holds.
+// Gains below energy_floor (a millionth of the object's energy scale) never
+// count, so a network at rest is not refused for its round-off. Symplectic
+// Euler is exempt (its true energy swings by a factor (1 + w h/2)/(1 - w h/2)
+// in a stable run); instead tofu_world_create refuses it past its stable
+// step. The non-finite test holds for all.
 tofu_status check_energy(tofu_world& w, const tofu_step_report& before, double elastic_before) {
   if (w.def.integrator == TOFU_INTEGRATOR_SYMPLECTIC_EULER) return TOFU_OK;
   const double start = before.kinetic_energy + before.potential_energy;
@@ -81,8 +84,8 @@ tofu_status check_energy(tofu_world& w, const tofu_step_report& before, double e
   const double gained = end - start - w.energy_from_bodies;
   const double budget = w.energy_budget + std::max(0.0, w.energy_from_bodies + gravity_release);
   const double moving = w.report.kinetic_energy + w.elastic_energy;
-  const bool within_budget = w.def.integrator == TOFU_INTEGRATOR_XPBD || moving <= 4.0 * budget + 1e-15;
-  if (gained <= 2.0 * in_play + 1e-15 && within_budget) {
+  const bool within_budget = w.def.integrator == TOFU_INTEGRATOR_XPBD || moving <= 4.0 * budget + w.energy_floor;
+  if (gained <= 2.0 * in_play + w.energy_floor && within_budget) {
     w.energy_budget = budget;
     return TOFU_OK;
   }

@@ -115,6 +115,7 @@ struct tofu_world {
   double energy_from_bodies = 0;
   double elastic_energy = 0;  // of the live springs at the end of the last tick, J
   double energy_budget = 0;   // kinetic + elastic at creation/set_state + all put in since, J
+  double energy_floor = 0;    // gains below this never count: 1e-6 (M |g| L + k L^2), J
 
   // The visible surface's buffers (sim/visible_surface.cpp), made by the
   // first tofu_world_surface call, only with TOFU_FEATURE_RENDER_GEOMETRY.
@@ -145,6 +146,8 @@ tofu_status create_implicit_solver(tofu_world& w);
 tofu_status integrate_implicit_euler(tofu_world& w);  // TOFU_E_UNSTABLE if CG fails
 void create_xpbd_state(tofu_world& w);
 void integrate_xpbd(tofu_world& w);
+// stable_time_step.cpp: the largest stable substep of the world's integrator.
+double stable_substep(const tofu_world& w);
 // cutting.cpp (step 4, eq 8): returns the number of springs cut; with
 // TOFU_FEATURE_ENERGY it also sums the elastic energy of the springs left.
 size_t cut_overstretched_springs(tofu_world& w, double* elastic_energy);

@@ -124,9 +124,27 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   w->before_tick.contacts.reserve(n);
   w->report.struct_size = sizeof(tofu_step_report);
   w->report.springs_alive = s;
+  // Symplectic Euler past its stable step only multiplies round-off until
+  // the values explode while staying finite for a while: refuse it here.
+  if (def->integrator == TOFU_INTEGRATOR_SYMPLECTIC_EULER) {
+    const double limit = tofu::stable_substep(*w);
+    if (w->substep > limit)
+      return fail(TOFU_E_INVALID_ARGUMENT, "integrator symplectic Euler is unstable at time_step / substeps = %g s for "
+                  "this mesh and material (its stable step is %g s): raise substeps to at least %.0f, or use "
+                  "TOFU_INTEGRATOR_EXPONENTIAL or TOFU_INTEGRATOR_IMPLICIT_EULER",
+                  w->substep, limit, std::ceil(def->time_step / limit));
+  }
   if (def->features & TOFU_FEATURE_ENERGY) {
     tofu::update_energy(*w);
     w->energy_budget = w->report.kinetic_energy + w->elastic_energy;
+    // The scale of the energies in play: lifting the object by one spring,
+    // stretching one spring by its length.
+    double mean_rest = 0;
+    for (double l : mesh->rest_lengths) mean_rest += l;
+    mean_rest /= double(std::max<size_t>(1, s));
+    const double g = std::sqrt(def->gravity[0] * def->gravity[0] + def->gravity[1] * def->gravity[1] +
+                               def->gravity[2] * def->gravity[2]);
+    w->energy_floor = 1e-6 * (def->material.total_mass * g * mean_rest + def->material.spring_k * mean_rest * mean_rest);
   }
   *out = w.release();
   return TOFU_OK;
