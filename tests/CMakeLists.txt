@@ -49,3 +49,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/CMakeLists.txt)
   add_subdirectory(bad_inputs)
 endif()
+
+# The stability matrix (issue 6): every integrator on extreme cases; docs/stability.md.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability/CMakeLists.txt)
+  add_subdirectory(stability)
+endif()
