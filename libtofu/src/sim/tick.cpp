@@ -1,10 +1,13 @@
 // One fixed tick of tau (paper section 2.6; DESIGN.md "One tick"):
 //   1. the tool moves to its target pose            (tool_motion.cpp)
 //   2. nodes are held on the tool and the ground    (contact.cpp)
-//   3. s substeps of eq 5 + gravity, eqs 3-4        (spring_forces.cpp, integrate_exponential.cpp)
+//   3. s substeps of the integrator                 (integrate_substep below: spring_forces.cpp
+//                                                    + integrate_exponential.cpp, or _symplectic,
+//                                                    _implicit, _xpbd)
 //   4. over-stretched springs are cut, eq 8         (cutting.cpp)
 //   5. the reaction force on the tool, eqs 6-7      (reaction.cpp)
-// A tick that produces a non-finite value is rejected and rolled back.
+// A tick that goes non-finite, or gains energy nothing put in (check_energy
+// below), is rejected and rolled back whole: TOFU_E_UNSTABLE.
 #include <cmath>
 
 #include "core/error.h"
