@@ -16,6 +16,7 @@ packages=(
   python3-h5py python3-matplotlib python3-numpy   # tests reading recordings, paper figures
   python3-venv python3-dev      # the Python binding (bindings/python), built by pip in build/venv
   swig mono-mcs mono-runtime    # the C# binding (TOFU_WITH_SWIG), tested with Mono
+  clang libclang-rt-14-dev      # make fuzz: libFuzzer, ASan and UBSan runtimes (TOFU_BUILD_FUZZ)
 )
 
 missing=()

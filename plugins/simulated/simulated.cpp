@@ -149,6 +149,10 @@ void configure(Device* d, const json& j) {
   d->max_force = get_number(j, "max_force", d->max_force);
   if (!(d->rate > 0) || !(d->max_force > 0))
     throw ConfigError(TOFU_E_PARSE, "'rate' and 'max_force' must be > 0");
+  // A servo device: a period between 10 us and 1 s (the coupled hand
+  // integrates in 0.1 ms steps, so a slower clock would mean a hang).
+  if (!(d->rate >= 1 && d->rate <= 100000))
+    throw ConfigError(TOFU_E_PARSE, "'rate' must be in [1, 100000] Hz");
   d->realtime = get_bool(j, "realtime", false);
   get_array(j, "workspace_min", d->workspace_min);
   get_array(j, "workspace_max", d->workspace_max);

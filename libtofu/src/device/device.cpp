@@ -32,7 +32,7 @@ tofu_status check_config(const char* config) {
     nlohmann::json j = nlohmann::json::parse(config);
     if (!j.is_object())
       return tofu::fail(TOFU_E_PARSE, "device config must be a JSON object, got %s", j.type_name());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers out of range (1e999)
     return tofu::fail(TOFU_E_PARSE, "device config is not valid JSON: %s", e.what());
   }
 #else

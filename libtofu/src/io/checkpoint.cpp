@@ -82,9 +82,16 @@ tofu::Pose read_pose(hid_t g, const char* prefix, const std::string& file) {
   double pos[3], q[4];
   tofu::h5::read_attr<double>(g, (std::string(prefix) + "_position").c_str(), pos, 3, file);
   tofu::h5::read_attr<double>(g, (std::string(prefix) + "_orientation").c_str(), q, 4, file);
+  // Only a pose a tick could have made: finite, with a unit quaternion
+  // (stored normalised, so it is not renormalised: that keeps the bits).
+  for (double v : pos)
+    if (!std::isfinite(v)) raise(TOFU_E_PARSE, file + ": tool " + prefix + " position is non-finite");
+  const double norm2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  if (!std::isfinite(norm2) || std::abs(norm2 - 1.0) > 1e-9)
+    raise(TOFU_E_PARSE, file + ": tool " + prefix + " orientation is not a unit quaternion");
   tofu::Pose p;
   p.position = Eigen::Vector3d(pos[0], pos[1], pos[2]);
-  p.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);  // stored normalised: no renormalising
+  p.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
   return p;
 }
 
@@ -241,6 +248,14 @@ void read_checkpoint(tofu_world& w, const char* path) {
       k.anchor = Eigen::Vector3d(anchor[3 * i], anchor[3 * i + 1], anchor[3 * i + 2]);
       k.normal = Eigen::Vector3d(normal[3 * i], normal[3 * i + 1], normal[3 * i + 2]);
       k.slide_force = Eigen::Vector3d(slide[3 * i], slide[3 * i + 1], slide[3 * i + 2]);
+      if (!k.anchor.allFinite() || !k.normal.allFinite() || !k.slide_force.allFinite())
+        raise(TOFU_E_PARSE, p + ": contact " + std::to_string(i) + " has a non-finite anchor, normal or force");
+      if (hold[k.node] != k.hold)
+        raise(TOFU_E_PARSE, p + ": contact " + std::to_string(i) + " disagrees with /hold on node " + std::to_string(k.node));
+    }
+    std::vector<uint8_t> seen(n, 0);
+    for (const tofu::Contact& k : contacts) {
+      if (seen[k.node]++) raise(TOFU_E_PARSE, p + ": two contacts on node " + std::to_string(k.node));
     }
   }
   bool placed = false;
@@ -277,7 +292,13 @@ void read_checkpoint(tofu_world& w, const char* path) {
     r.springs_alive = size_t(read_attr<uint64_t>(g.get(), "springs_alive", p));
     r.kinetic_energy = read_attr<double>(g.get(), "kinetic_energy", p);
     r.potential_energy = read_attr<double>(g.get(), "potential_energy", p);
+    const double values[] = {r.time, r.tool_force[0], r.tool_force[1], r.tool_force[2], r.tool_force_filtered[0],
+                             r.tool_force_filtered[1], r.tool_force_filtered[2], r.kinetic_energy, r.potential_energy};
+    for (double v : values)
+      if (!std::isfinite(v)) raise(TOFU_E_PARSE, p + ": /report holds a non-finite value");
   }
+  for (double v : history)
+    if (!std::isfinite(v)) raise(TOFU_E_PARSE, p + ": /force_history holds a non-finite value");
   // Everything read and checked: now change the world (nothing can fail
   // from here, and no array is reallocated: the sizes are the world's).
   std::memcpy(w.positions.data(), positions.data(), positions.size() * sizeof(double));
@@ -291,6 +312,11 @@ void read_checkpoint(tofu_world& w, const char* path) {
   w.tool.placed = placed;
   w.tool.pose = pose;
   w.tool.target = target;
+  // The guard's energy ledger starts afresh, as after tofu_world_set_state.
+  if (w.def.features & TOFU_FEATURE_ENERGY) {
+    tofu::update_energy(w);
+    w.energy_budget = w.report.kinetic_energy + w.elastic_energy;
+  }
   w.report = r;
 }
 

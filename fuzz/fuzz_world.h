@@ -1,0 +1,32 @@
+// The small world the checkpoint fuzzer loads into and the seed generator
+// saves from: a 1 cm cube at 3.4 mm spacing, Table 1's def, the round
+// stick resting on top. Both build it the same way, so a seed checkpoint
+// passes the mesh, def and tool checks and the fuzzer reaches the state.
+#pragma once
+
+#include "tofu/tofu.h"
+
+namespace fuzz {
+
+inline tofu_mesh* make_small_mesh() {
+  tofu_mesh_def d = tofu_mesh_def_default();
+  d.size[0] = d.size[1] = d.size[2] = 0.01;
+  tofu_mesh* m = nullptr;
+  if (tofu_mesh_build(&d, &m) != TOFU_OK) return nullptr;
+  return m;
+}
+
+inline tofu_world* make_small_world(const tofu_mesh* m) {
+  tofu_world_def d = tofu_world_def_default();
+  tofu_world* w = nullptr;
+  if (tofu_world_create(m, &d, &w) != TOFU_OK) return nullptr;
+  const tofu_tool_def stick = tofu_tool_round_stick();
+  const double top[3] = {0, 0.0101, 0};
+  if (tofu_world_set_tool(w, &stick) != TOFU_OK || tofu_world_set_tool_pose(w, top, nullptr) != TOFU_OK) {
+    tofu_world_destroy(w);
+    return nullptr;
+  }
+  return w;
+}
+
+}  // namespace fuzz
