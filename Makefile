@@ -39,7 +39,8 @@ test: build python
 VENV ?= $(BUILD)/venv
 python: deps
 	@test -x $(VENV)/bin/python || python3 -m venv $(VENV)
-	@$(VENV)/bin/python -m pip install -q --disable-pip-version-check pytest numpy "scikit-build-core>=0.10" "pybind11>=2.12"
+	@$(VENV)/bin/python -m pip install -q --disable-pip-version-check pytest numpy "scikit-build-core>=0.10" "pybind11>=2.12" \
+	  pandas "dask[distributed]" tqdm matplotlib pyarrow
 	@CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(VENV)/bin/python -m pip install -q --disable-pip-version-check \
 	  --no-build-isolation ./bindings/python
 
@@ -82,7 +83,7 @@ fuzz-build: deps
 fuzz: fuzz-build
 	@fuzz/run.sh build-fuzz -runs=$(FUZZ_RUNS)
 fuzz-long: fuzz-build
-	@fuzz/run.sh --parallel $(FUZZ_PARALLEL) build-fuzz -max_total_time=$(FUZZ_TIME)
+	@fuzz/run.sh --parallel $(FUZZ_PARALLEL) --keep-going build-fuzz -max_total_time=$(FUZZ_TIME)
 
 bench: build
 	@BUILD=$(BUILD) JOBS=$(JOBS) bench/run_all.sh

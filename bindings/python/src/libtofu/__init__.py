@@ -54,6 +54,7 @@ from ._core import (  # noqa: E402
     Report,
     Runner,
     RunnerStats,
+    Scene,
     Snapshot,
     Tool,
     ToolShape,
@@ -84,6 +85,7 @@ __all__ = [
     "DevicePlugin",
     "Runner",
     "RunnerStats",
+    "Scene",
     "Snapshot",
     "TofuError",
     "InvalidArgument",
@@ -96,3 +98,12 @@ __all__ = [
     "PluginError",
     "StateError",
 ]
+
+
+def __getattr__(name):
+    # `libtofu.sweep` without importing it first (it needs pandas; import on use).
+    if name == "sweep":
+        import importlib
+
+        return importlib.import_module(".sweep", __name__)
+    raise AttributeError(f"module 'libtofu' has no attribute {name!r}")

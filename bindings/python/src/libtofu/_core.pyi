@@ -339,6 +339,52 @@ class World:
     @property
     def features(self) -> Feature: ...
 
+class Scene:
+    """A parsed JSON scene (tofu_scene.h, docs/scene-format.md).
+
+    run() is tofu_scene_run; make_world() + drive() run the same ticks on a World
+    you keep and return the per-tick record (what libtofu.sweep measures).
+    """
+
+    @staticmethod
+    def load(path: PathLike) -> "Scene":
+        """Read and check a scene file (ParseError names the key path)."""
+    @staticmethod
+    def parse(json: Union[str, Mapping[str, Any]], base_dir: Optional[PathLike] = None) -> "Scene":
+        """A scene from a JSON text or a dict; base_dir resolves a relative object.file."""
+    @staticmethod
+    def default_json() -> str:
+        """The embedded default scene (the paper's cube press)."""
+    @property
+    def json(self) -> str:
+        """The JSON text it was parsed from ('' when loaded from a file)."""
+    @property
+    def path(self) -> Optional[str]: ...
+    @property
+    def info(self) -> Dict[str, Any]:
+        """tofu_scene_get_info as a dict: name, mesh, world, tool, motion, duration, ticks, outputs."""
+    def tool_pose(self, t: float) -> Tuple[Vec3, Quat]:
+        """Pose of the scripted motion at simulated time t (StateError without waypoints)."""
+    def run(
+        self,
+        output_directory: Optional[PathLike] = None,
+        progress: Optional[Any] = None,
+        progress_interval: float = 0.1,
+        skip_unsupported_outputs: bool = False,
+    ) -> Dict[str, Any]:
+        """tofu_scene_run; the summary as a dict. A failing run's TofuError has .summary."""
+    def make_world(
+        self,
+        mesh: Optional[Mesh] = None,
+        tool_position: Optional[ArrayLike] = None,
+        tool_orientation: Optional[ArrayLike] = None,
+    ) -> World:
+        """A World as tofu_scene_run builds it (mesh: share one built from the same object)."""
+    def drive(self, world: World, ticks: Optional[int] = None, raise_on_error: bool = True) -> Dict[str, Any]:
+        """Step world through the scene's motion; per-tick arrays time, tick, tool_position,
+        force, force_filtered, contacts, springs_alive, springs_cut, plus ticks, wall_seconds,
+        ticks_per_second, status, error."""
+
 class DeviceState:
     @property
     def position(self) -> Vec3: ...
