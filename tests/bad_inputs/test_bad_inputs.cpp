@@ -89,7 +89,7 @@ std::string test_name(const Row& r) {
   return name;
 }
 
-std::string work_dir() {
+[[maybe_unused]] std::string work_dir() {  // used only with TOFU_WITH_HDF5
   static const std::string dir = [] {
     const std::string d = std::string(TOFU_BAD_INPUTS_WORK_DIR) + "/" + std::to_string(getpid());
     std::string cmd = "mkdir -p '" + d + "'";
@@ -119,7 +119,7 @@ tofu_world* small_world(const tofu_mesh* m) {
   return w;
 }
 
-void press(tofu_world* w, int ticks) {
+[[maybe_unused]] void press(tofu_world* w, int ticks) {  // used only with TOFU_WITH_HDF5
   for (int i = 0; i < ticks; ++i) {
     const double p[3] = {0, 0.0101 - 0.0001 * i, 0};
     tofu_world_set_tool_pose(w, p, nullptr);
