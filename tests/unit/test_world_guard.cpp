@@ -88,6 +88,21 @@ TEST(TickGuard, NonFiniteTickIsRefusedAndRolledBack) {
   expect_same(state_of(w.get(), mesh.get()), before);
 }
 
+TEST(TickGuard, NonFiniteTickIsRefusedWithTheEnergyOnToo) {
+  // With TOFU_FEATURE_ENERGY the arrays are scanned only when the energy
+  // sums go non-finite: the refusal and the rollback must not change.
+  MeshPtr mesh = small_block();
+  tofu_world_def def = tofu_world_def_default();
+  def.material.spring_k = 1e306;
+  def.material.damping_alpha = 0;
+  WorldPtr w = make_world(mesh.get(), def);
+  State before;
+  ASSERT_EQ(run_until_refused(w.get(), mesh.get(), &before, 100), TOFU_E_UNSTABLE);
+  expect_same(state_of(w.get(), mesh.get()), before);
+  for (double x : before.x) ASSERT_TRUE(std::isfinite(x));
+  for (double v : before.v) ASSERT_TRUE(std::isfinite(v));
+}
+
 TEST(TickGuard, PaperPressIsNeverRefused) {
   MeshPtr mesh = build_mesh(tofu_mesh_def_default());
   WorldPtr w = make_world(mesh.get(), tofu_world_def_default());

@@ -126,19 +126,23 @@ tofu_status tick(tofu_world& w) {
   size_t cut = 0;
   if (w.def.features & TOFU_FEATURE_CUTTING) cut = cut_overstretched_springs(w, energy ? &elastic : nullptr);
 
-  const long bad_x = first_non_finite(w.positions), bad_v = first_non_finite(w.velocities);
-  if (bad_x >= 0 || bad_v >= 0) {
-    const long at = bad_x >= 0 ? bad_x : bad_v;
-    restore(w, w.before_tick, tool_from);
-    w.report = report_before;
-    return fail(TOFU_E_UNSTABLE, "tick %llu rejected and rolled back: node %ld's %s became non-finite "
-                "(time step %g s too large for this stiffness and mass?)",
-                (unsigned long long)(report_before.tick + 1), at / 3, bad_x >= 0 ? "position" : "velocity",
-                w.def.time_step);
+  // With the energy on, its sums touch every position and velocity, and a
+  // non-finite one makes them non-finite: the arrays are scanned only then.
+  if (energy) update_energy(w, elastic);
+  if (!energy || !std::isfinite(w.report.kinetic_energy + w.report.potential_energy)) {
+    const long bad_x = first_non_finite(w.positions), bad_v = first_non_finite(w.velocities);
+    if (bad_x >= 0 || bad_v >= 0) {
+      const long at = bad_x >= 0 ? bad_x : bad_v;
+      restore(w, w.before_tick, tool_from);
+      w.report = report_before;
+      w.elastic_energy = elastic_before;
+      return fail(TOFU_E_UNSTABLE, "tick %llu rejected and rolled back: node %ld's %s became non-finite "
+                  "(time step %g s too large for this stiffness and mass?)",
+                  (unsigned long long)(report_before.tick + 1), at / 3, bad_x >= 0 ? "position" : "velocity",
+                  w.def.time_step);
+    }
   }
-
   if (energy) {
-    update_energy(w, elastic);
     if (tofu_status s = check_energy(w, report_before, elastic_before); s != TOFU_OK) {
       restore(w, w.before_tick, tool_from);
       w.report = report_before;
