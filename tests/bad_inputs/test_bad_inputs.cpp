@@ -615,7 +615,14 @@ bool matches(const Row& row, const Result& r) {
   const bool status_ok = row.status == "ANY_ERROR"
                              ? r.status.rfind("TOFU_E_", 0) == 0 && r.status != "TOFU_E_UNSUPPORTED"
                              : r.status == row.status;
-  return status_ok && r.message.find(row.message) != std::string::npos;
+  // 'a | b': either substring.
+  for (size_t at = 0;;) {
+    const size_t bar = row.message.find(" | ", at);
+    const std::string want = row.message.substr(at, bar == std::string::npos ? std::string::npos : bar - at);
+    if (status_ok && r.message.find(want) != std::string::npos) return true;
+    if (bar == std::string::npos) return false;
+    at = bar + 3;
+  }
 }
 
 class BadInput : public ::testing::TestWithParam<Row> {};

@@ -18,11 +18,12 @@
 // converges to the same tolerance but is not bit-identical.
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <memory>
 #include <string>
 
 #include "io/h5.h"
+#include "io/h5_image.h"
+#include "io/h5_isolate.h"
 #include "sim/world.h"
 #include "tofu/tofu_io.h"
 
@@ -176,13 +177,11 @@ void write_checkpoint(const tofu_world& w, const char* path) {
 
 bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || a == b; }
 
-void read_checkpoint(tofu_world& w, const char* path) {
-  const std::string p = path;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(p, ec)) raise(TOFU_E_IO, p + ": no such file");
-  if (H5Fis_hdf5(path) <= 0) raise(TOFU_E_PARSE, p + ": not an HDF5 file (or truncated before its header)");
-  Handle f = tofu::h5::file(H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (!f.ok()) raise(TOFU_E_IO, p + ": HDF5 could not open it (truncated or damaged?)");
+// Reads and checks the whole image, then changes the world: run twice, in
+// the isolated child (on its copy of the world) and then for real.
+void read_checkpoint_image(tofu_world& w, const tofu::h5::Image& image) {
+  const std::string& p = image.path;
+  Handle f = tofu::h5::open_image(image);
   const hid_t root = f.get();
   using tofu::h5::read_attr;
   using tofu::h5::read_dataset;
@@ -318,6 +317,12 @@ void read_checkpoint(tofu_world& w, const char* path) {
     w.energy_budget = w.report.kinetic_energy + w.elastic_energy;
   }
   w.report = r;
+}
+
+void read_checkpoint(tofu_world& w, const char* path) {
+  const tofu::h5::Image image = tofu::h5::load_image(path);
+  tofu::h5::check_in_child(image.path, image.bytes.size(), [&] { read_checkpoint_image(w, image); });
+  read_checkpoint_image(w, image);
 }
 
 }  // namespace

@@ -5,8 +5,10 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,14 @@ struct Error {
   std::string message;
 };
 [[noreturn]] inline void raise(tofu_status s, const std::string& m) { throw Error{s, m}; }
+
+// Every libtofu call into libhdf5 holds this (TOFU_H5_BEGIN), and the
+// isolated check (h5_isolate.h) forks holding it: no libtofu thread is then
+// inside libhdf5, holding its global lock, when the child starts.
+inline std::recursive_mutex& io_mutex() {
+  static std::recursive_mutex m;
+  return m;
+}
 
 // HDF5 prints its error stack by default: silence it once.
 inline void quiet() {
@@ -102,6 +112,14 @@ inline void write_attr_string(hid_t obj, const char* name, const std::string& v)
   if (!a.ok() || H5Awrite(a.get(), t.get(), v.c_str()) < 0) raise(TOFU_E_IO, std::string("cannot write attribute ") + name);
 }
 
+// libhdf5 1.10.8 copies what the shape and type ask for, whatever a damaged
+// file really stores: check the stored bytes before every read.
+inline void check_attr_storage(hid_t a, size_t element, hsize_t n, const char* name, const std::string& file) {
+  if (element == 0 || element > 4096) raise(TOFU_E_PARSE, file + ": attribute '" + name + "' has a bad element size");
+  if (H5Aget_storage_size(a) < n * element)
+    raise(TOFU_E_PARSE, file + ": attribute '" + name + "' stores fewer bytes than its shape needs (damaged)");
+}
+
 // Reads n values of an attribute; a missing or misshapen one is a parse error.
 template <class T>
 void read_attr(hid_t obj, const char* name, T* v, hsize_t n, const std::string& file) {
@@ -112,6 +130,7 @@ void read_attr(hid_t obj, const char* name, T* v, hsize_t n, const std::string& 
   Handle t = type(H5Aget_type(a.get()));
   if (!a.ok() || count != hssize_t(n) || H5Tget_class(t.get()) != H5Tget_class(stored<T>()))
     raise(TOFU_E_PARSE, file + ": attribute '" + name + "' has the wrong type or size");
+  check_attr_storage(a.get(), H5Tget_size(t.get()), n, name, file);
   if (H5Aread(a.get(), native<T>(), v) < 0) raise(TOFU_E_IO, file + ": cannot read attribute '" + name + "'");
 }
 template <class T>
@@ -128,6 +147,7 @@ inline std::string read_attr_string(hid_t obj, const char* name, const std::stri
     raise(TOFU_E_PARSE, file + ": attribute '" + name + "' is not a fixed-length string");
   const size_t size = H5Tget_size(t.get());
   if (size == 0 || size > 4096) raise(TOFU_E_PARSE, file + ": attribute '" + name + "' has a bad size");
+  check_attr_storage(a.get(), size, 1, name, file);
   std::string s(size, '\0');
   if (H5Aread(a.get(), t.get(), s.data()) < 0) raise(TOFU_E_IO, file + ": cannot read attribute '" + name + "'");
   s.resize(std::strlen(s.c_str()));
@@ -152,8 +172,54 @@ void write_dataset(hid_t where, const char* name, const T* data, std::vector<hsi
     raise(TOFU_E_IO, std::string("cannot write dataset ") + name);
 }
 
-// Opens a dataset and checks its rank, its type class and (where given, not
-// 0) its dimensions; returns the dimensions.
+// A dataset's storage must hold what its shape needs: compact and contiguous
+// data at least the shape's bytes (and inside the file), chunks no larger
+// than the dataset or 64 MiB. Else libhdf5 reads past a buffer or allocates
+// what the damaged size says.
+inline void check_storage(hid_t d, hid_t t, const std::vector<hsize_t>& dims, const char* name, const std::string& file) {
+  const std::string what = file + ": dataset '" + name + "'";
+  const size_t element = H5Tget_size(t);
+  if (element == 0 || element > 16) raise(TOFU_E_PARSE, what + " has a bad element size");
+  hsize_t need = element;
+  for (hsize_t x : dims) {
+    if (x != 0 && need > (hsize_t(1) << 62) / x) raise(TOFU_E_PARSE, what + " is larger than any file");
+    need *= x;
+  }
+  Handle dcpl = plist(H5Dget_create_plist(d));
+  const H5D_layout_t layout = H5Pget_layout(dcpl.get());
+  const auto too_short = [&](hsize_t stored) {
+    raise(TOFU_E_PARSE, what + " stores " + std::to_string(stored) + " bytes, its shape needs " + std::to_string(need) +
+                            " (damaged)");
+  };
+  if (layout == H5D_COMPACT) {
+    const hsize_t stored = H5Dget_storage_size(d);
+    if (stored < need) too_short(stored);
+  } else if (layout == H5D_CONTIGUOUS) {
+    const hsize_t stored = H5Dget_storage_size(d);  // 0: never written, read as the fill value
+    if (stored != 0 && stored < need) too_short(stored);
+    const haddr_t at = H5Dget_offset(d);
+    Handle f(H5Iget_file_id(d), H5Fclose);
+    hsize_t size = 0;
+    if (stored != 0 && at != HADDR_UNDEF && H5Fget_filesize(f.get(), &size) >= 0 && (at > size || need > size - at))
+      raise(TOFU_E_PARSE, what + " lies past the end of the file (damaged or truncated)");
+  } else if (layout == H5D_CHUNKED) {
+    hsize_t chunk[32];
+    const int rank = H5Pget_chunk(dcpl.get(), 32, chunk);
+    if (rank != int(dims.size())) raise(TOFU_E_PARSE, what + " has chunks of another rank (damaged)");
+    hsize_t bytes = element;
+    for (int i = 0; i < rank; ++i) {
+      if (chunk[i] == 0 || bytes > (hsize_t(1) << 62) / chunk[i]) raise(TOFU_E_PARSE, what + " has a bad chunk size");
+      bytes *= chunk[i];
+    }
+    if (bytes > std::max<hsize_t>(need, hsize_t(64) << 20))
+      raise(TOFU_E_PARSE, what + " has chunks of " + std::to_string(bytes) + " bytes (damaged)");
+  } else {
+    raise(TOFU_E_PARSE, what + " has a storage layout libtofu does not write");
+  }
+}
+
+// Opens a dataset and checks its rank, its type class, (where given, not
+// 0) its dimensions and its storage (check_storage); returns the dimensions.
 inline Handle open_checked(hid_t where, const char* name, H5T_class_t cls, std::vector<hsize_t>& dims,
                            const std::vector<hsize_t>& expect, const std::string& file) {
   if (H5Lexists(where, name, H5P_DEFAULT) <= 0) raise(TOFU_E_PARSE, file + ": dataset '" + name + "' is missing");
@@ -171,6 +237,7 @@ inline Handle open_checked(hid_t where, const char* name, H5T_class_t cls, std::
     if (expect[i] && dims[i] != expect[i])
       raise(TOFU_E_PARSE, file + ": dataset '" + name + "' has dimension " + std::to_string(i) + " = " +
                               std::to_string(dims[i]) + ", expected " + std::to_string(expect[i]));
+  check_storage(d.get(), t.get(), dims, name, file);
   return d;
 }
 
@@ -189,8 +256,9 @@ std::vector<T> read_dataset(hid_t where, const char* name, const std::vector<hsi
 }  // namespace tofu::h5
 
 // Runs a body of io/ behind the C ABI.
-#define TOFU_H5_BEGIN \
-  try {               \
+#define TOFU_H5_BEGIN                                                     \
+  try {                                                                   \
+    const std::lock_guard<std::recursive_mutex> tofu_h5_lock(::tofu::h5::io_mutex()); \
     ::tofu::h5::quiet();
 #define TOFU_H5_END                                                              \
   }                                                                              \

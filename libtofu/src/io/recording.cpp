@@ -23,6 +23,8 @@
 #include <string>
 
 #include "io/h5.h"
+#include "io/h5_image.h"
+#include "io/h5_isolate.h"
 #include "sim/world.h"
 #include "tofu/tofu_io.h"
 
@@ -258,6 +260,7 @@ extern "C" uint64_t tofu_recording_frame_count(const tofu_recording* r) { return
 
 extern "C" tofu_status tofu_recording_close(tofu_recording* r) {
   if (!r) return TOFU_OK;
+  const std::lock_guard<std::recursive_mutex> lock(tofu::h5::io_mutex());  // the file closes with `owned`
   std::unique_ptr<tofu_recording> owned(r);
   TOFU_H5_BEGIN
   r->flush();
@@ -267,42 +270,46 @@ extern "C" tofu_status tofu_recording_close(tofu_recording* r) {
 }
 
 // ------------------------------------------------------------------ reader
+//
+// The file is read into memory and opened from there (h5_image.h). At open,
+// a forked child (h5_isolate.h) opens it and reads the mesh and every frame
+// with the functions below; the host opens it only if that went through, so
+// its later tofu_recording_read_mesh / _read_frame calls read checked bytes.
 
 struct tofu_recording_reader {
   std::string path;
+  tofu::h5::Image image;  // before the handles: they close first
   Handle file;
   Handle frames_group;
   tofu_recording_info info{};
 };
 
-extern "C" tofu_status tofu_recording_open(const char* path, tofu_recording_reader** out) {
-  using tofu::fail;
-  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  *out = nullptr;
-  if (!path) return fail(TOFU_E_INVALID_ARGUMENT, "path is NULL");
-  TOFU_H5_BEGIN
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return fail(TOFU_E_IO, "%s: no such file", path);
-  if (H5Fis_hdf5(path) <= 0) return fail(TOFU_E_PARSE, "%s: not an HDF5 file (or truncated before its header)", path);
-  auto r = std::make_unique<tofu_recording_reader>();
-  r->path = path;
-  r->file = tofu::h5::file(H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (!r->file.ok()) return fail(TOFU_E_IO, "%s: HDF5 could not open it (truncated or damaged?)", path);
-  const hid_t root = r->file.get();
-  const std::string& p = r->path;
+namespace {
+
+// deflate cannot compress more than about 1032:1: a file declaring more
+// data than that (plus its metadata) was not written by libtofu.
+constexpr double kMaxCompression = 1100;
+
+void open_reader(tofu_recording_reader& r) {
+  const std::string& p = r.path;
+  r.frames_group.reset();
+  r.file = tofu::h5::open_image(r.image);
+  const hid_t root = r.file.get();
   if (tofu::h5::read_attr_string(root, "tofu_format", p) != kFormat)
-    return fail(TOFU_E_PARSE, "%s: not a libtofu recording (tofu_format is not \"%s\")", path, kFormat);
+    raise(TOFU_E_PARSE, p + ": not a libtofu recording (tofu_format is not \"" + kFormat + "\")");
   const uint32_t version = tofu::h5::read_attr<uint32_t>(root, "format_version", p);
   if (version != kFormatVersion)
-    return fail(TOFU_E_PARSE, "%s: recording format version %u, this library reads %u", path, version, kFormatVersion);
-  tofu_recording_info& i = r->info;
+    raise(TOFU_E_PARSE, p + ": recording format version " + std::to_string(version) + ", this library reads " +
+                            std::to_string(kFormatVersion));
+  tofu_recording_info& i = r.info;
+  i = tofu_recording_info{};
   i.struct_size = sizeof i;
   i.format_version = version;
   i.library_version = tofu::h5::read_attr<uint32_t>(root, "library_version", p);
   i.time_step = tofu::h5::read_attr<double>(root, "time_step", p);
   i.rate = tofu::h5::read_attr<double>(root, "frame_rate", p);
   std::vector<hsize_t> dims;
-  if (H5Lexists(root, "mesh", H5P_DEFAULT) <= 0) return fail(TOFU_E_PARSE, "%s: group /mesh is missing", path);
+  if (H5Lexists(root, "mesh", H5P_DEFAULT) <= 0) raise(TOFU_E_PARSE, p + ": group /mesh is missing");
   Handle mesh = tofu::h5::group(H5Gopen2(root, "mesh", H5P_DEFAULT));
   tofu::h5::open_checked(mesh.get(), "rest_positions", H5T_FLOAT, dims, {0, 3}, p);
   i.node_count = size_t(dims[0]);
@@ -311,9 +318,9 @@ extern "C" tofu_status tofu_recording_open(const char* path, tofu_recording_read
   tofu::h5::open_checked(mesh.get(), "tets", H5T_INTEGER, dims, {0, 4}, p);
   i.tet_count = size_t(dims[0]);
   tofu::h5::open_checked(mesh.get(), "surface_flags", H5T_INTEGER, dims, {i.node_count}, p);
-  if (H5Lexists(root, "frames", H5P_DEFAULT) <= 0) return fail(TOFU_E_PARSE, "%s: group /frames is missing", path);
-  r->frames_group = tofu::h5::group(H5Gopen2(root, "frames", H5P_DEFAULT));
-  const hid_t g = r->frames_group.get();
+  if (H5Lexists(root, "frames", H5P_DEFAULT) <= 0) raise(TOFU_E_PARSE, p + ": group /frames is missing");
+  r.frames_group = tofu::h5::group(H5Gopen2(root, "frames", H5P_DEFAULT));
+  const hid_t g = r.frames_group.get();
   // Every series must be there with its shape; the frame count is the
   // smallest length (a killed writer may have grown some a frame further).
   struct Expect {
@@ -336,12 +343,116 @@ extern "C" tofu_status tofu_recording_open(const char* path, tofu_recording_read
     count = std::min<uint64_t>(count, dims[0]);
   }
   i.frame_count = count;
+  // What the reader hands out, in bytes, must fit in the file (compressed).
+  const double mesh_bytes = 33.0 * double(n) + 8.0 * double(s) + 16.0 * double(i.tet_count);
+  const double frame_bytes = 24.0 * double(n) + double(s) + 16 + 80;
+  const double declared = mesh_bytes + double(count) * frame_bytes;
+  if (declared > kMaxCompression * double(r.image.bytes.size())) {
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  ": declares %.4g bytes of mesh and frames (%zu nodes, %llu frames), more than a %zu-byte file "
+                  "holds even compressed (damaged)",
+                  declared, i.node_count, (unsigned long long)count, r.image.bytes.size());
+    raise(TOFU_E_PARSE, p + b);
+  }
+}
+
+void read_mesh_into(const tofu_recording_reader& r, double* rest_positions, uint32_t* springs, uint32_t* tets,
+                    uint8_t* surface_flags) {
+  Handle mesh = tofu::h5::group(H5Gopen2(r.file.get(), "mesh", H5P_DEFAULT));
+  const hsize_t n = r.info.node_count, s = r.info.spring_count, t = r.info.tet_count;
+  if (rest_positions) {
+    auto v = tofu::h5::read_dataset<double>(mesh.get(), "rest_positions", {n, 3}, r.path);
+    std::copy(v.begin(), v.end(), rest_positions);
+  }
+  if (springs) {
+    auto v = tofu::h5::read_dataset<uint32_t>(mesh.get(), "springs", {s, 2}, r.path);
+    std::copy(v.begin(), v.end(), springs);
+  }
+  if (tets) {
+    auto v = tofu::h5::read_dataset<uint32_t>(mesh.get(), "tets", {t, 4}, r.path);
+    std::copy(v.begin(), v.end(), tets);
+  }
+  if (surface_flags) {
+    auto v = tofu::h5::read_dataset<uint8_t>(mesh.get(), "surface_flags", {n}, r.path);
+    std::copy(v.begin(), v.end(), surface_flags);
+  }
+}
+
+// One frame of one series; its shape and storage are checked again first
+// (open_checked), so even an unchecked file cannot make libhdf5 over-read.
+void read_row(hid_t group, const char* name, H5T_class_t cls, hid_t mem_type, hsize_t index,
+              const std::vector<hsize_t>& inner, void* out, const std::string& file) {
+  std::vector<hsize_t> dims, expect{0};
+  expect.insert(expect.end(), inner.begin(), inner.end());
+  Handle d = tofu::h5::open_checked(group, name, cls, dims, expect, file);
+  if (index >= dims[0]) raise(TOFU_E_PARSE, file + ": /frames/" + name + " is too short");
+  std::vector<hsize_t> start{index}, count{1};
+  for (hsize_t x : inner) start.push_back(0), count.push_back(x);
+  Handle fs = tofu::h5::space(H5Dget_space(d.get()));
+  if (H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0)
+    raise(TOFU_E_PARSE, file + ": /frames/" + name + " is too short");
+  Handle ms = tofu::h5::space(H5Screate_simple(int(count.size()), count.data(), nullptr));
+  if (H5Dread(d.get(), mem_type, ms.get(), fs.get(), H5P_DEFAULT, out) < 0)
+    raise(TOFU_E_IO, file + ": cannot read /frames/" + name + " (truncated file?)");
+}
+
+void read_frame_into(const tofu_recording_reader& r, uint64_t index, tofu_recording_frame* f) {
+  const hid_t g = r.frames_group.get();
+  const std::string& p = r.path;
+  tofu_recording_frame v = *f;
+  read_row(g, "time", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {}, &v.time, p);
+  read_row(g, "tick", H5T_INTEGER, H5T_NATIVE_UINT64, index, {}, &v.tick, p);
+  if (f->positions)
+    read_row(g, "positions", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {r.info.node_count, 3}, f->positions, p);
+  if (f->spring_alive)
+    read_row(g, "spring_alive", H5T_INTEGER, H5T_NATIVE_UINT8, index, {r.info.spring_count}, f->spring_alive, p);
+  read_row(g, "tool_position", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {3}, v.tool_position, p);
+  read_row(g, "tool_orientation", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {4}, v.tool_orientation, p);
+  read_row(g, "force", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {3}, v.force, p);
+  read_row(g, "force_filtered", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {3}, v.force_filtered, p);
+  *f = v;
+}
+
+// In the child: everything a reader can later be asked for.
+void read_everything(tofu_recording_reader& r) {
+  open_reader(r);
+  const tofu_recording_info& i = r.info;
+  std::vector<double> rest(3 * i.node_count), positions(3 * i.node_count);
+  std::vector<uint32_t> springs(2 * i.spring_count), tets(4 * i.tet_count);
+  std::vector<uint8_t> flags(i.node_count), alive(i.spring_count);
+  read_mesh_into(r, rest.data(), springs.data(), tets.data(), flags.data());
+  for (uint64_t k = 0; k < i.frame_count; ++k) {
+    tofu_recording_frame f{};
+    f.struct_size = sizeof f;
+    f.positions = positions.data();
+    f.spring_alive = alive.data();
+    read_frame_into(r, k, &f);
+  }
+}
+
+}  // namespace
+
+extern "C" tofu_status tofu_recording_open(const char* path, tofu_recording_reader** out) {
+  using tofu::fail;
+  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  *out = nullptr;
+  if (!path) return fail(TOFU_E_INVALID_ARGUMENT, "path is NULL");
+  TOFU_H5_BEGIN
+  auto r = std::make_unique<tofu_recording_reader>();
+  r->path = path;
+  r->image = tofu::h5::load_image(path);
+  tofu::h5::check_in_child(r->path, r->image.bytes.size(), [&] { read_everything(*r); });
+  open_reader(*r);
   *out = r.release();
   return TOFU_OK;
   TOFU_H5_END
 }
 
-extern "C" void tofu_recording_reader_close(tofu_recording_reader* r) { delete r; }
+extern "C" void tofu_recording_reader_close(tofu_recording_reader* r) {
+  const std::lock_guard<std::recursive_mutex> lock(tofu::h5::io_mutex());
+  delete r;
+}
 
 extern "C" tofu_status tofu_recording_get_info(const tofu_recording_reader* r, tofu_recording_info* out) {
   if (!r) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "reader is NULL");
@@ -354,43 +465,10 @@ extern "C" tofu_status tofu_recording_read_mesh(const tofu_recording_reader* r, 
                                                 uint32_t* springs, uint32_t* tets, uint8_t* surface_flags) {
   if (!r) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "reader is NULL");
   TOFU_H5_BEGIN
-  Handle mesh = tofu::h5::group(H5Gopen2(r->file.get(), "mesh", H5P_DEFAULT));
-  const hsize_t n = r->info.node_count, s = r->info.spring_count, t = r->info.tet_count;
-  if (rest_positions) {
-    auto v = tofu::h5::read_dataset<double>(mesh.get(), "rest_positions", {n, 3}, r->path);
-    std::copy(v.begin(), v.end(), rest_positions);
-  }
-  if (springs) {
-    auto v = tofu::h5::read_dataset<uint32_t>(mesh.get(), "springs", {s, 2}, r->path);
-    std::copy(v.begin(), v.end(), springs);
-  }
-  if (tets) {
-    auto v = tofu::h5::read_dataset<uint32_t>(mesh.get(), "tets", {t, 4}, r->path);
-    std::copy(v.begin(), v.end(), tets);
-  }
-  if (surface_flags) {
-    auto v = tofu::h5::read_dataset<uint8_t>(mesh.get(), "surface_flags", {n}, r->path);
-    std::copy(v.begin(), v.end(), surface_flags);
-  }
+  read_mesh_into(*r, rest_positions, springs, tets, surface_flags);
   return TOFU_OK;
   TOFU_H5_END
 }
-
-namespace {
-void read_row(hid_t group, const char* name, hid_t mem_type, hsize_t index, const std::vector<hsize_t>& inner,
-              void* out, const std::string& file) {
-  Handle d = tofu::h5::dataset(H5Dopen2(group, name, H5P_DEFAULT));
-  if (!d.ok()) raise(TOFU_E_PARSE, file + ": /frames/" + name + " is missing");
-  std::vector<hsize_t> start{index}, count{1};
-  for (hsize_t x : inner) start.push_back(0), count.push_back(x);
-  Handle fs = tofu::h5::space(H5Dget_space(d.get()));
-  if (H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0)
-    raise(TOFU_E_PARSE, file + ": /frames/" + name + " is too short");
-  Handle ms = tofu::h5::space(H5Screate_simple(int(count.size()), count.data(), nullptr));
-  if (H5Dread(d.get(), mem_type, ms.get(), fs.get(), H5P_DEFAULT, out) < 0)
-    raise(TOFU_E_IO, file + ": cannot read /frames/" + name + " (truncated file?)");
-}
-}  // namespace
 
 extern "C" tofu_status tofu_recording_read_frame(const tofu_recording_reader* r, uint64_t index,
                                                  tofu_recording_frame* f) {
@@ -403,18 +481,7 @@ extern "C" tofu_status tofu_recording_read_frame(const tofu_recording_reader* r,
     return fail(TOFU_E_INVALID_ARGUMENT, "frame %llu does not exist: the recording has %llu",
                 (unsigned long long)index, (unsigned long long)r->info.frame_count);
   TOFU_H5_BEGIN
-  const hid_t g = r->frames_group.get();
-  const std::string& p = r->path;
-  tofu_recording_frame v = *f;
-  read_row(g, "time", H5T_NATIVE_DOUBLE, index, {}, &v.time, p);
-  read_row(g, "tick", H5T_NATIVE_UINT64, index, {}, &v.tick, p);
-  if (f->positions) read_row(g, "positions", H5T_NATIVE_DOUBLE, index, {r->info.node_count, 3}, f->positions, p);
-  if (f->spring_alive) read_row(g, "spring_alive", H5T_NATIVE_UINT8, index, {r->info.spring_count}, f->spring_alive, p);
-  read_row(g, "tool_position", H5T_NATIVE_DOUBLE, index, {3}, v.tool_position, p);
-  read_row(g, "tool_orientation", H5T_NATIVE_DOUBLE, index, {4}, v.tool_orientation, p);
-  read_row(g, "force", H5T_NATIVE_DOUBLE, index, {3}, v.force, p);
-  read_row(g, "force_filtered", H5T_NATIVE_DOUBLE, index, {3}, v.force_filtered, p);
-  *f = v;
+  read_frame_into(*r, index, f);
   return TOFU_OK;
   TOFU_H5_END
 }
