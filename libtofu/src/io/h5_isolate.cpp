@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,9 +20,42 @@
 // crash: the child clears it. Weak, so absent (null) in ordinary builds.
 extern "C" void __sanitizer_set_death_callback(void (*)(void)) __attribute__((weak));
 
+// In a fuzz build (-fsanitize-coverage=inline-8bit-counters) the linker
+// bounds this library's coverage counters with these; elsewhere they are
+// null. The child's counts are handed back to the parent (CoverageShare),
+// so libFuzzer still sees which checks of the reader a rejected input hit.
+extern "C" unsigned char __start___sancov_cntrs[] __attribute__((weak, visibility("hidden")));
+extern "C" unsigned char __stop___sancov_cntrs[] __attribute__((weak, visibility("hidden")));
+
 namespace tofu::h5 {
 
 namespace {
+
+// Shared memory for the child's coverage counters (fuzz builds only).
+struct CoverageShare {
+  unsigned char* shared = nullptr;
+  size_t size = 0;
+  CoverageShare() {
+    const uintptr_t start = reinterpret_cast<uintptr_t>(__start___sancov_cntrs);
+    const uintptr_t stop = reinterpret_cast<uintptr_t>(__stop___sancov_cntrs);
+    if (start == 0 || stop <= start) return;
+    size = size_t(stop - start);
+    void* m = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    shared = m == MAP_FAILED ? nullptr : static_cast<unsigned char*>(m);
+    if (shared) std::memset(shared, 0, size);
+  }
+  ~CoverageShare() {
+    if (shared) munmap(shared, size);
+  }
+  void save() const {  // child
+    if (shared) std::memcpy(shared, __start___sancov_cntrs, size);
+  }
+  void merge() const {  // parent: the child started from the parent's counts
+    if (!shared) return;
+    for (size_t i = 0; i < size; ++i)
+      if (shared[i] > __start___sancov_cntrs[i]) __start___sancov_cntrs[i] = shared[i];
+  }
+};
 
 constexpr uint32_t kMagic = 0x75666f74;  // "tofu": the child's report is complete
 
@@ -54,7 +88,7 @@ uint64_t mapped_bytes() {
   return pages * uint64_t(sysconf(_SC_PAGESIZE));
 }
 
-[[noreturn]] void child(int fd, uint64_t image_bytes, const std::function<void()>& read) {
+[[noreturn]] void child(int fd, uint64_t image_bytes, const std::function<void()>& read, const CoverageShare& cov) {
   if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
   // A crash must end this process, whatever handlers the host installed.
   for (int s : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGTRAP, SIGSYS, SIGXCPU, SIGALRM}) signal(s, SIG_DFL);
@@ -100,6 +134,7 @@ uint64_t mapped_bytes() {
     r.status = TOFU_E_IO;
     message = e.what();
   }
+  cov.save();
   r.length = uint32_t(std::min(message.size(), sizeof r.message));
   std::memcpy(r.message, message.data(), r.length);
   const char* p = reinterpret_cast<const char*>(&r);
@@ -119,6 +154,7 @@ void check_in_child(const std::string& path, uint64_t image_bytes, const std::fu
   if (isolation_disabled()) return;
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) raise(TOFU_E_IO, path + ": cannot check it in a separate process (pipe: " + std::strerror(errno) + ")");
+  const CoverageShare cov;
   const pid_t pid = fork();
   if (pid < 0) {
     const int e = errno;
@@ -127,7 +163,7 @@ void check_in_child(const std::string& path, uint64_t image_bytes, const std::fu
   }
   if (pid == 0) {
     close(fds[0]);
-    child(fds[1], image_bytes, read);
+    child(fds[1], image_bytes, read, cov);
   }
   close(fds[1]);
   // The report (a few hundred bytes) fits the pipe: read it to the end.
@@ -145,6 +181,7 @@ void check_in_child(const std::string& path, uint64_t image_bytes, const std::fu
   pid_t w;
   do w = waitpid(pid, &ws, 0);
   while (w < 0 && errno == EINTR);
+  cov.merge();
   // A complete report is the answer even if the host reaps children itself
   // (SIGCHLD ignored: waitpid fails with ECHILD).
   if (got == sizeof r && r.magic == kMagic && r.length <= sizeof r.message) {
