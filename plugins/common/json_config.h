@@ -65,4 +65,20 @@ inline void get_array(const nlohmann::json& j, const char* key, double (&out)[N]
   for (int i = 0; i < N; ++i) out[i] = v[i].get<double>();
 }
 
+// An orientation (w, x, y, z): finite and within 10 % of unit length (a
+// rounded hand-typed value), then normalised. A zero or far-from-unit one
+// is a typo, not a rotation: refused, naming `where`.
+inline void get_quaternion(const nlohmann::json& j, const char* key, double (&q)[4], const std::string& where) {
+  if (!j.contains(key)) return;
+  get_array(j, key, q);
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (!(std::abs(n - 1) <= 0.1)) {
+    char b[160];
+    std::snprintf(b, sizeof b, ": '%s' (%g, %g, %g, %g) is not a unit quaternion (w, x, y, z): its length is %g", key,
+                  q[0], q[1], q[2], q[3], n);
+    throw ConfigError(TOFU_E_PARSE, where + b);
+  }
+  for (double& v : q) v /= n;
+}
+
 }  // namespace tofu_sim

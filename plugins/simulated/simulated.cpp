@@ -54,7 +54,7 @@ Waypoint parse_waypoint(const json& j, size_t index) {
   Waypoint w;
   w.t = get_number(j, "t", 0);
   get_array(j, "position", w.position);
-  get_array(j, "orientation", w.orientation);
+  get_quaternion(j, "orientation", w.orientation, where);
   return w;
 }
 
@@ -70,7 +70,7 @@ std::vector<Waypoint> parse_script(const json& j) {
     Waypoint a;
     a.position[1] = 0.031;
     get_array(p, "start", a.position);
-    get_array(p, "orientation", a.orientation);
+    get_quaternion(p, "orientation", a.orientation, "press");
     const double speed = get_number(p, "speed", 0.001), depth = get_number(p, "depth", 0.031);
     if (!(speed > 0) || !(depth >= 0))
       throw ConfigError(TOFU_E_PARSE, "press needs 'speed' > 0 and 'depth' >= 0");
@@ -178,10 +178,7 @@ void configure(Device* d, const json& j) {
                                            interpolation);
   } else {
     parse_coupled(j, &d->coupled_params);
-    get_array(j, "orientation", d->orientation);
-    double n = 0;
-    for (double q : d->orientation) n += q * q;
-    if (!(n > 1e-12)) throw ConfigError(TOFU_E_PARSE, "config key 'orientation' is a zero quaternion");
+    get_quaternion(j, "orientation", d->orientation, "coupled mode");
   }
 }
 

@@ -188,6 +188,9 @@ write("device_config/waypoints_backwards.json", '{"waypoints": [{"t": 1, "positi
 write("device_config/waypoint_unknown_key.json", '{"waypoints": [{"t": 0, "pos": [0, 0, 0]}]}')
 write("device_config/zero_quaternion_waypoint.json", '{"waypoints": [{"t": 0, "position": [0, 0, 0], '
       '"orientation": [0, 0, 0, 0]}]}')
+write("device_config/far_from_unit_quaternion_waypoint.json", '{"waypoints": [{"t": 0, "position": [0, 0, 0]}, '
+      '{"t": 1, "position": [0, 0, 0], "orientation": [2, 0, 0, 0]}]}')
+write("device_config/press_zero_quaternion.json", '{"press": {"orientation": [0, 0, 0, 0]}}')
 write("device_config/press_unknown_key.json", '{"press": {"sped": 1}}')
 write("device_config/press_negative_speed.json", '{"press": {"speed": -0.001}}')
 write("device_config/replay_without_file.json", '{"mode": "replay"}')
