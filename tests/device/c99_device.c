@@ -34,7 +34,9 @@ int main(void) {
   EXPECT(tofu_device_write_force(dev, force) == TOFU_OK);
   stats.struct_size = sizeof stats;
   EXPECT(tofu_device_get_stats(dev, &stats) == TOFU_OK);
-  EXPECT(stats.writes == 1 && stats.last_force_sent[1] == 0.5);
+  /* The ramp on at open: 3.3 N / 20 per write, so 0.5 N arrives as 0.165. */
+  EXPECT(stats.writes == 1 && stats.last_force_sent[1] > 0.16499 && stats.last_force_sent[1] < 0.16501);
+  EXPECT(stats.rate_limited_forces == 1);
   tofu_device_close(dev);
 
   EXPECT(tofu_device_list(list, 16, &count) == TOFU_OK);

@@ -72,6 +72,7 @@ TEST_F(Loader, TableTooSmall) {
 TEST_F(Loader, NewerLargerTableIsAccepted) {
   ASSERT_EQ(tofu_device_open("large", nullptr, &dev_), TOFU_OK) << tofu_last_error();
   ASSERT_EQ(tofu_device_start(dev_), TOFU_OK);
+  ASSERT_EQ(tofu_device_set_force_rate_limit(dev_, 0), TOFU_OK);  // the write goes through whole
   const double f[3] = {0.5, 0, 0};
   EXPECT_EQ(tofu_device_write_force(dev_, f), TOFU_OK);
   tofu_device_state s{};

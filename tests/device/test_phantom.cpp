@@ -104,6 +104,7 @@ TEST_F(Phantom, SendsForcesInNewtonsAndZeroOnStop) {
   ASSERT_EQ(tofu_device_open("phantom", kConfig.c_str(), &dev_), TOFU_OK) << tofu_last_error();
   ASSERT_EQ(tofu_device_start(dev_), TOFU_OK) << tofu_last_error();
   EXPECT_EQ(hooks.force_output(), 1);
+  ASSERT_EQ(tofu_device_set_force_rate_limit(dev_, 0), TOFU_OK);  // the plugin's units, not the ramp
   const double f[3] = {0.5, 1.25, -0.75};
   ASSERT_EQ(tofu_device_write_force(dev_, f), TOFU_OK);
   double got[3] = {0, 0, 0};

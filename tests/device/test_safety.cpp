@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "device_test_helpers.h"
 
@@ -55,6 +56,7 @@ TEST_F(Safety, NonFiniteForceSendsZeroAndSaysSo) {
 
 TEST_F(Safety, ForceIsClampedToMaxForceAndCounted) {
   open("{\"max_force\": 2.0}");
+  ASSERT_EQ(tofu_device_set_force_rate_limit(dev_, 0), TOFU_OK);  // 0: the ramp off, explicitly
   const double big[3] = {0, 6, 8};  // norm 10
   EXPECT_EQ(tofu_device_write_force(dev_, big), TOFU_OK);
   tofu_device_state s;
@@ -70,7 +72,82 @@ TEST_F(Safety, ForceIsClampedToMaxForceAndCounted) {
   EXPECT_DOUBLE_EQ(st.last_force_sent[1], 1.9);
 }
 
-TEST_F(Safety, OptionalRateLimitBoundsTheChangePerWrite) {
+// The echo plugin: max_force 3.3 N, 1 kHz, so the default ramp is
+// 3.3 / (0.020 * 1000) = 0.165 N per write: full scale in 20 writes.
+constexpr double kEchoMax = 3.3, kEchoStep = 0.165;
+
+TEST_F(Safety, DefaultRampTakesAStepToMaxAndTheCutReleaseToZeroOverTwentyWrites) {
+  open(nullptr);
+  tofu_device_state s;
+  const double full[3] = {0, kEchoMax, 0}, none[3] = {0, 0, 0};
+  double last = 0;
+  int writes = 0;
+  // The press: 0 -> max commanded at once.
+  for (; writes < 30 && last < kEchoMax; ++writes) {
+    ASSERT_EQ(tofu_device_write_force(dev_, full), TOFU_OK);
+    ASSERT_EQ(read(&s), TOFU_OK);
+    const double step = s.position[1] - last;
+    EXPECT_GT(step, 0.0) << writes;
+    EXPECT_LE(step, kEchoStep * (1 + 1e-12)) << writes;
+    last = s.position[1];
+  }
+  EXPECT_GE(writes, 20);  // not sooner than 20 ms at 1 kHz
+  EXPECT_LE(writes, 21);  // and no later (rounding)
+  EXPECT_DOUBLE_EQ(last, kEchoMax);
+  // The cut releases the loaded network: max -> 0 commanded at once.
+  ASSERT_EQ(tofu_device_write_force(dev_, none), TOFU_OK);
+  ASSERT_EQ(read(&s), TOFU_OK);
+  EXPECT_NEAR(s.position[1], kEchoMax - kEchoStep, 1e-12);  // no jolt: one step down
+  last = s.position[1];
+  writes = 1;
+  for (; writes < 30 && last > 0; ++writes) {
+    ASSERT_EQ(tofu_device_write_force(dev_, none), TOFU_OK);
+    ASSERT_EQ(read(&s), TOFU_OK);
+    const double step = last - s.position[1];
+    EXPECT_GT(step, 0.0) << writes;
+    EXPECT_LE(step, kEchoStep * (1 + 1e-12)) << writes;
+    last = s.position[1];
+  }
+  EXPECT_GE(writes, 20);
+  EXPECT_LE(writes, 21);
+  EXPECT_EQ(last, 0.0);  // exactly zero at the end
+  EXPECT_GE(stats().rate_limited_forces, 38u);
+  EXPECT_EQ(stats().clamped_forces, 0u);
+}
+
+TEST_F(Safety, ClampHoldsWithTheRamp) {
+  open("{\"max_force\": 2.0}");  // ramp 0.1 N per write
+  const double big[3] = {0, 60, 80};  // norm 100
+  tofu_device_state s;
+  double last[3] = {0, 0, 0};
+  for (int i = 0; i < 40; ++i) {
+    ASSERT_EQ(tofu_device_write_force(dev_, big), TOFU_OK);
+    ASSERT_EQ(read(&s), TOFU_OK);
+    const double* p = s.position;
+    EXPECT_LE(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]), 2.0 * (1 + 1e-12)) << i;
+    const double d = std::sqrt((p[1] - last[1]) * (p[1] - last[1]) + (p[2] - last[2]) * (p[2] - last[2]));
+    EXPECT_LE(d, 0.1 * (1 + 1e-12)) << i;
+    for (int k = 0; k < 3; ++k) last[k] = p[k];
+  }
+  EXPECT_NEAR(s.position[1], 1.2, 1e-12);  // at max, direction kept
+  EXPECT_NEAR(s.position[2], 1.6, 1e-12);
+  EXPECT_GT(stats().clamped_forces, 0u);
+}
+
+TEST_F(Safety, NonFiniteForceDropsToZeroPastTheRamp) {
+  open(nullptr);
+  const double full[3] = {0, kEchoMax, 0};
+  tofu_device_state s;
+  for (int i = 0; i < 25; ++i) ASSERT_EQ(tofu_device_write_force(dev_, full), TOFU_OK);
+  ASSERT_EQ(read(&s), TOFU_OK);
+  ASSERT_DOUBLE_EQ(s.position[1], kEchoMax);
+  const double nan[3] = {0, std::numeric_limits<double>::quiet_NaN(), 0};
+  EXPECT_EQ(tofu_device_write_force(dev_, nan), TOFU_E_INVALID_ARGUMENT);
+  ASSERT_EQ(read(&s), TOFU_OK);
+  EXPECT_EQ(s.position[1], 0.0);  // zero at once: the last force is no longer to be trusted
+}
+
+TEST_F(Safety, RateLimitCanBeChangedAndTurnedOff) {
   open(nullptr);
   ASSERT_EQ(tofu_device_set_force_rate_limit(dev_, 0.25), TOFU_OK);
   const double f[3] = {1, 0, 0};
@@ -82,10 +159,18 @@ TEST_F(Safety, OptionalRateLimitBoundsTheChangePerWrite) {
   }
   EXPECT_EQ(stats().rate_limited_forces, 3u);
   EXPECT_EQ(tofu_device_set_force_rate_limit(dev_, -1), TOFU_E_INVALID_ARGUMENT);
+  // 0: off, a step goes through at once.
+  ASSERT_EQ(tofu_device_set_force_rate_limit(dev_, 0), TOFU_OK);
+  const double up[3] = {3, 0, 0};
+  ASSERT_EQ(tofu_device_write_force(dev_, up), TOFU_OK);
+  ASSERT_EQ(read(&s), TOFU_OK);
+  EXPECT_EQ(s.position[0], 3.0);
+  EXPECT_EQ(stats().rate_limited_forces, 3u);
 }
 
 TEST_F(Safety, NonFinitePoseIsRejectedAndTheLastGoodOneKept) {
   open("{\"nan_pose_after\": 1}");
+  ASSERT_EQ(tofu_device_set_force_rate_limit(dev_, 0), TOFU_OK);  // the echoed force is the pose here
   const double f[3] = {0.3, 0.2, 0.1};
   ASSERT_EQ(tofu_device_write_force(dev_, f), TOFU_OK);
   tofu_device_state s;

@@ -137,6 +137,7 @@ TEST_F(Simulated, CoupledHandSettlesAgainstAConstantForceAsADampedSpring) {
   const double m = 0.1, k = 100, c = 2, target = 0.04, start = 0.05, F = 0.5;
   open(R"({"mode": "coupled", "mass": 0.1, "stiffness": 100, "damping": 2,
            "start": [0, 0.05, 0], "target": [0, 0.04, 0]})");
+  ASSERT_EQ(tofu_device_set_force_rate_limit(dev_, 0), TOFU_OK);  // the closed form is for a force step
   const double w = std::sqrt(k / m), zeta = c / (2 * std::sqrt(k * m));
   const double wd = w * std::sqrt(1 - zeta * zeta);
   const double x_eq = target + F / k, A = start - x_eq, B = zeta * w * A / wd;

@@ -22,8 +22,14 @@ def test_simulated_device_is_listed_and_scripted():
             s = dev.read_state()
         assert first.position == pytest.approx((0, 0.031, 0))
         assert s.position[1] == pytest.approx(0.031 - 0.001 * s.timestamp, abs=1e-9)
-        dev.write_force((0, 100.0, 0))  # clamped to max_force, counted
+        dev.write_force((0, 100.0, 0))  # the ramp on at open: max_force / 20 per write at 1 kHz
+        assert dev.stats.rate_limited_forces == 1
+        assert dev.stats.last_force_sent[1] == pytest.approx(dev.info.max_force / 20)
+        assert dev.stats.clamped_forces == 0
+        dev.set_force_rate_limit(0)  # off: the step goes through, clamped to max_force
+        dev.write_force((0, 100.0, 0))
         assert dev.stats.clamped_forces == 1
+        assert dev.stats.last_force_sent[1] == pytest.approx(dev.info.max_force)
         with pytest.raises(libtofu.InvalidArgument):
             dev.write_force((0, float("inf"), 0))
         dev.stop()

@@ -15,8 +15,11 @@
  *    is sent instead and the call returns TOFU_E_INVALID_ARGUMENT;
  *  - every force is clamped to the device's max_force (norm, direction
  *    kept) and the clamp is counted;
- *  - optionally the change of force between two writes is limited
- *    (tofu_device_set_force_rate_limit);
+ *  - the change of force between two writes is limited: a ramp, on at open,
+ *    of max_force / (0.020 s * nominal_rate) per write (full scale in 20 ms,
+ *    20 writes at 1 kHz; tofu_device_set_force_rate_limit changes or, with
+ *    0, removes it). The clamp applies after it; a non-finite force still
+ *    sends zero at once (the last force is no longer to be trusted);
  *  - a state with a non-finite or zero-length pose is rejected: the last
  *    good state is returned instead with TOFU_E_DEVICE, and counted.
  */
@@ -54,7 +57,9 @@ TOFU_API tofu_status tofu_device_stop(tofu_device* device);
 TOFU_API tofu_status tofu_device_read_state(tofu_device* device, tofu_device_state* out);
 /* Force to render, N, world frame, after the safety rules above. */
 TOFU_API tofu_status tofu_device_write_force(tofu_device* device, const double force[3]);
-/* Limit on |F_k - F_{k-1}| per write, N (0: no limit, the default). */
+/* Limit on |F_k - F_{k-1}| per write, N. At open: max_force / (0.020 s *
+   nominal_rate), full scale in 20 ms (nominal_rate 1 kHz if the device gives
+   none). 0 removes the limit. */
 TOFU_API tofu_status tofu_device_set_force_rate_limit(tofu_device* device, double max_step);
 TOFU_API tofu_status tofu_device_get_info(const tofu_device* device, tofu_device_info* out);
 /* The plugin's name and description (owned by the device). */

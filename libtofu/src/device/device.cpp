@@ -64,6 +64,20 @@ tofu_device_state origin_state() {
 
 }  // namespace
 
+double tofu::default_force_step(const tofu_device_info& info) {
+  const double rate = std::isfinite(info.nominal_rate) && info.nominal_rate > 0 ? info.nominal_rate : 1000.0;
+  return info.max_force / (kForceRampSeconds * rate);
+}
+
+void tofu::send_zero_force_now(tofu_device* d) {
+  const double zero[3] = {0, 0, 0};
+  d->plugin.table.write_force(d->instance, zero);
+  for (int i = 0; i < 3; ++i) {
+    d->last_force[i] = 0;
+    d->sent[i].store(0.0, std::memory_order_relaxed);
+  }
+}
+
 extern "C" tofu_status tofu_device_open(const char* name_or_path, const char* config_json,
                                         tofu_device** out) {
   TOFU_GUARD_BEGIN
@@ -104,6 +118,7 @@ extern "C" tofu_status tofu_device_open(const char* name_or_path, const char* co
     return s;
   }
   d->last_good = origin_state();
+  d->max_force_step = tofu::default_force_step(d->info);
   *out = d.release();
   return TOFU_OK;
   TOFU_GUARD_END
@@ -129,12 +144,7 @@ extern "C" tofu_status tofu_device_start(tofu_device* d) {
 extern "C" tofu_status tofu_device_stop(tofu_device* d) {
   if (d == nullptr) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "device is NULL");
   if (!d->started) return TOFU_OK;
-  const double zero[3] = {0, 0, 0};
-  d->plugin.table.write_force(d->instance, zero);  // leave the hand free
-  for (int i = 0; i < 3; ++i) {
-    d->last_force[i] = 0;
-    d->sent[i].store(0.0, std::memory_order_relaxed);
-  }
+  tofu::send_zero_force_now(d);  // leave the hand free
   d->started = false;
   tofu_status s = d->plugin.table.stop(d->instance);
   if (s != TOFU_OK) return plugin_failed(d, s, "stop");
@@ -177,7 +187,8 @@ extern "C" tofu_status tofu_device_write_force(tofu_device* d, const double forc
   d->writes.fetch_add(1, std::memory_order_relaxed);
   double f[3] = {force[0], force[1], force[2]};
   tofu_status result = TOFU_OK;
-  if (!tofu::finite3(f)) {
+  const bool nonfinite = !tofu::finite3(f);
+  if (nonfinite) {
     // Never let a NaN reach a motor: send zero and say so.
     d->nonfinite.fetch_add(1, std::memory_order_relaxed);
     result = tofu::fail(TOFU_E_INVALID_ARGUMENT,
@@ -185,7 +196,7 @@ extern "C" tofu_status tofu_device_write_force(tofu_device* d, const double forc
                         f[1], f[2]);
     f[0] = f[1] = f[2] = 0;
   }
-  if (d->max_force_step > 0) {
+  if (d->max_force_step > 0 && !nonfinite) {  // the ramp; a broken force drops to zero at once
     double dx = f[0] - d->last_force[0], dy = f[1] - d->last_force[1], dz = f[2] - d->last_force[2];
     double step = std::sqrt(dx * dx + dy * dy + dz * dz);
     if (step > d->max_force_step) {

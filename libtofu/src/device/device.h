@@ -7,6 +7,19 @@
 #include "device/plugin_loader.h"
 #include "tofu/tofu_device.h"
 
+namespace tofu {
+// The ramp on at open: full scale (max_force) in kForceRampSeconds of
+// writes at the device's nominal rate (1 kHz if it gives none): 20 writes
+// on a 1 kHz device. Short enough to feel immediate (well under the tens of
+// ms at which a force lag is noticed), long enough that a cut releasing a
+// loaded spring network fades the force over 20 ticks instead of dropping
+// it in one, which a motor renders as a jolt.
+constexpr double kForceRampSeconds = 0.020;
+double default_force_step(const tofu_device_info& info);
+// Zero to the plugin past the ramp (device stop, the end of a runner's ramp-down).
+void send_zero_force_now(tofu_device* d);
+}  // namespace tofu
+
 struct tofu_device {
   tofu::LoadedPlugin plugin;
   void* instance = nullptr;
@@ -17,7 +30,7 @@ struct tofu_device {
   tofu_device_state last_good{};
   bool have_good = false;
   double last_force[3] = {0, 0, 0};
-  double max_force_step = 0;  // 0: no rate limit
+  double max_force_step = 0;  // N per write; set at open (default_force_step), 0: no rate limit
 
   // Counters, read by any thread (tofu_device_get_stats).
   std::atomic<uint64_t> reads{0}, writes{0}, clamped{0}, rate_limited{0}, nonfinite{0},

@@ -8,7 +8,9 @@
 #include <sched.h>
 #include <time.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -263,6 +265,10 @@ extern "C" tofu_status tofu_runner_start(tofu_runner* r) {
   TOFU_GUARD_END
 }
 
+namespace {
+bool is_zero(const double f[3]) { return f[0] == 0 && f[1] == 0 && f[2] == 0; }
+}  // namespace
+
 extern "C" tofu_status tofu_runner_stop(tofu_runner* r) {
   if (r == nullptr) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "runner is NULL");
   if (!r->thread.joinable()) return TOFU_OK;
@@ -270,8 +276,16 @@ extern "C" tofu_status tofu_runner_stop(tofu_runner* r) {
   r->thread.join();  // at most one period plus one tick
   tofu_status s = TOFU_OK;
   if (r->device->started) {
+    // Ramp the force down at the servo's period (docs/devices.md), as
+    // after a cut, instead of dropping it; at most 100 ms, then zero at once.
     const double zero[3] = {0, 0, 0};
-    tofu_device_write_force(r->device, zero);
+    const auto period = std::chrono::nanoseconds(r->period_ns);
+    const int most = int(std::max<int64_t>(1, 100000000 / r->period_ns));
+    for (int i = 0; i < most && !is_zero(r->device->last_force); ++i) {
+      tofu_device_write_force(r->device, zero);
+      std::this_thread::sleep_for(period);
+    }
+    if (!is_zero(r->device->last_force)) tofu::send_zero_force_now(r->device);
   }
   if (r->started_device) {
     s = tofu_device_stop(r->device);
