@@ -304,6 +304,7 @@ void read_checkpoint_image(tofu_world& w, const tofu::h5::Image& image) {
   std::memcpy(w.velocities.data(), velocities.data(), velocities.size() * sizeof(double));
   std::memcpy(w.spring_alive.data(), alive.data(), alive.size());
   std::memcpy(w.hold.data(), hold.data(), hold.size());
+  w.spring_forces_ready = false;  // the next tick computes eq 5 afresh
   std::memcpy(w.force_history.data(), history.data(), history.size() * sizeof(double));
   w.force_history_count = fh_count;
   w.force_history_head = fh_head;

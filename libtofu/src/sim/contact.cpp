@@ -67,6 +67,13 @@ void set_node(tofu_world& w, uint32_t i, const Eigen::Vector3d& x, const Eigen::
     w.velocities[3 * size_t(i) + d] = v[d];
   }
   if (track) w.energy_from_bodies += local_energy(w, i);
+  // The spring forces of this node's springs are stale now (spring_pass.h).
+  if (w.spring_forces_ready) {
+    if (w.moved_nodes.size() < w.moved_nodes.capacity())
+      w.moved_nodes.push_back(i);
+    else
+      w.spring_forces_ready = false;  // more moves than nodes: a full pass is as cheap
+  }
 }
 
 // Decide stuck / sliding / released for a contact kept from the last tick;

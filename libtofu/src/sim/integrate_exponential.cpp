@@ -7,7 +7,8 @@
 // a node that lost every spring), where (h - phi)/c -> h^2/(2m).
 #include <cmath>
 
-#include "sim/spring_forces.h"
+#include "sim/simd.h"
+#include "sim/spring_pass.h"
 
 namespace tofu {
 namespace {
@@ -46,7 +47,11 @@ void compute_exponential_constants(tofu_world& w) {
   }
 }
 
-void integrate_exponential(tofu_world& w) {
+namespace {
+
+// The free nodes' update, node by node: eq 5's sum at the node
+// (node_force), then eqs 3-4 with the node's constants.
+void integrate_nodes_scalar(tofu_world& w) {
   const size_t n = w.masses.size();
   double* x = w.positions.data();
   double* v = w.velocities.data();
@@ -64,6 +69,57 @@ void integrate_exponential(tofu_world& w) {
       v[3 * i + d] = vp * decay + f[d] * fv;
     }
   }
+}
+
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+// The same with the sum of eq 5 in one register: the same additions per
+// component in the same order, so the same bits. Positions and velocities
+// are read and written as scalars: a masked store followed by a masked load
+// of the next node's overlapping 32 bytes would stall on every node.
+__attribute__((target("avx2"))) void integrate_nodes_avx2(tofu_world& w) {
+  const size_t n = w.masses.size();
+  double* x = w.positions.data();
+  double* v = w.velocities.data();
+  const double* mass = w.masses.data();
+  const double* decay = w.exponential.decay.data();
+  const double* to_x = w.exponential.velocity_to_position.data();
+  const double* f_to_v = w.exponential.force_to_velocity.data();
+  const double* f_to_x = w.exponential.force_to_position.data();
+  const uint8_t* hold = w.hold.data();
+  const double g[3] = {w.def.gravity[0], w.def.gravity[1], w.def.gravity[2]};
+  const double* sf = w.spring_force.data();
+  const uint32_t* springs = w.gather_spring.data();
+  const uint32_t* offset = w.mesh->node_spring_offset.data();
+  const uint32_t* split = w.gather_split.data();
+  for (size_t i = 0; i < n; ++i) {
+    if (hold[i] == kStuck) continue;
+    const double m = mass[i];
+    __m256d sum = _mm256_setr_pd(m * g[0], m * g[1], m * g[2], 0.0);
+    for (uint32_t j = offset[i]; j < split[i]; ++j) sum = _mm256_add_pd(sum, _mm256_load_pd(sf + 4 * size_t(springs[j])));
+    for (uint32_t j = split[i]; j < offset[i + 1]; ++j) sum = _mm256_sub_pd(sum, _mm256_load_pd(sf + 4 * size_t(springs[j])));
+    alignas(32) double f[4];
+    _mm256_store_pd(f, sum);
+    for (int d = 0; d < 3; ++d) {
+      const double vp = v[3 * i + d];
+      x[3 * i + d] += vp * to_x[i] + f[d] * f_to_x[i];
+      v[3 * i + d] = vp * decay[i] + f[d] * f_to_v[i];
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+void integrate_exponential(tofu_world& w) {
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+  if (use_avx2())
+    integrate_nodes_avx2(w);
+  else
+#endif
+    integrate_nodes_scalar(w);
+  double* x = w.positions.data();
+  double* v = w.velocities.data();
+  const ExponentialConstants& k = w.exponential;
   // A sliding node also feels its contact's force; the update is linear in
   // f, so adding that force's share afterwards is the same update.
   for (const Contact& c : w.contacts) {

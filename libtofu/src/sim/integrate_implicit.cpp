@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "sim/spring_forces.h"
+#include "sim/spring_pass.h"
 
 namespace tofu {
 

@@ -3,7 +3,7 @@
 // The springs are explicit; the damping of eq 1 is taken implicitly, so
 // Table 1's heavy damping (c h / m of order 50) cannot flip the velocity,
 // and a node under a constant force reaches the exact terminal speed f/c.
-#include "sim/spring_forces.h"
+#include "sim/spring_pass.h"
 
 namespace tofu {
 

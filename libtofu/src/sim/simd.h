@@ -1,6 +1,6 @@
-// The AVX2 building block shared by the spring passes (spring_forces.cpp,
-// cutting.cpp), and whether to use it. Each pass keeps a scalar loop with
-// the same operations in the same order (no fused multiply-add), so the two
+// The AVX2 building block of the spring pass (spring_pass.cpp) and the node
+// loops, and whether to use it. Each keeps a scalar loop with the same
+// operations in the same order (no fused multiply-add), so the two
 // paths give the same bits; TOFU_NO_SIMD=1 in the environment forces scalar.
 #pragma once
 

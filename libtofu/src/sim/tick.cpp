@@ -1,17 +1,18 @@
 // One fixed tick of tau (paper section 2.6; DESIGN.md "One tick"):
 //   1. the tool moves to its target pose            (tool_motion.cpp)
 //   2. nodes are held on the tool and the ground    (contact.cpp)
-//   3. s substeps of the integrator                 (integrate_substep below: spring_forces.cpp
+//   3. s substeps of the integrator                 (integrate_substep below: spring_pass.cpp
 //                                                    + integrate_exponential.cpp, or _symplectic,
 //                                                    _implicit, _xpbd)
-//   4. over-stretched springs are cut, eq 8         (cutting.cpp)
+//   4. over-stretched springs are cut, eq 8         (spring_pass.cpp, one pass with the
+//                                                    elastic energy and the next tick's eq 5)
 //   5. the reaction force on the tool, eqs 6-7      (reaction.cpp)
 // A tick that goes non-finite, or gains energy nothing put in (check_energy
 // below), is rejected and rolled back whole: TOFU_E_UNSTABLE.
 #include <cmath>
 
 #include "core/error.h"
-#include "sim/spring_forces.h"
+#include "sim/spring_pass.h"
 
 namespace tofu {
 namespace {
@@ -31,17 +32,29 @@ void restore(tofu_world& w, const Snapshot& s, const Pose& tool_from) {
   w.contacts = s.contacts;
   w.hold = s.hold;
   w.tool.pose = tool_from;
+  w.spring_forces_ready = false;
+}
+
+// Eq 5 for an explicit substep: the first substep of a tick starts from the
+// forces the last tick's closing pass left, mended where bodies moved nodes.
+void spring_forces_for_substep(tofu_world& w) {
+  if (w.spring_forces_ready) {
+    patch_spring_forces(w);
+    w.spring_forces_ready = false;
+  } else {
+    compute_spring_forces(w);
+  }
 }
 
 // Step 3 once, with h = tau / substeps, by the world's integrator.
 tofu_status integrate_substep(tofu_world& w) {
   switch (w.def.integrator) {
     case TOFU_INTEGRATOR_EXPONENTIAL:
-      compute_spring_forces(w);
+      spring_forces_for_substep(w);
       integrate_exponential(w);
       return TOFU_OK;
     case TOFU_INTEGRATOR_SYMPLECTIC_EULER:
-      compute_spring_forces(w);
+      spring_forces_for_substep(w);
       integrate_symplectic_euler(w);
       return TOFU_OK;
     case TOFU_INTEGRATOR_IMPLICIT_EULER:
@@ -108,7 +121,8 @@ tofu_status tick(tofu_world& w) {
   const double elastic_before = w.elastic_energy;
   Pose tool_from;
   move_tool(w, &tool_from);
-  update_contacts(w, tool_from);
+  w.moved_nodes.clear();
+  update_contacts(w, tool_from);  // lists the nodes it moves in w.moved_nodes
 
   bool any_sliding = false;
   for (const Contact& c : w.contacts) any_sliding |= c.hold == kSliding;
@@ -121,10 +135,22 @@ tofu_status tick(tofu_world& w) {
     if (any_sliding) project_sliding_contacts(w);
   }
 
+  // Step 4 and the energy in one pass over the springs, which for the
+  // explicit integrators also leaves the next tick's eq 5.
   const bool energy = w.def.features & TOFU_FEATURE_ENERGY;
-  double elastic = -1.0;  // summed by the cutting pass when both are on
+  const bool cutting = w.def.features & TOFU_FEATURE_CUTTING;
+  const bool explicit_forces = w.def.integrator == TOFU_INTEGRATOR_EXPONENTIAL ||
+                               w.def.integrator == TOFU_INTEGRATOR_SYMPLECTIC_EULER;
+  double elastic = -1.0;
   size_t cut = 0;
-  if (w.def.features & TOFU_FEATURE_CUTTING) cut = cut_overstretched_springs(w, energy ? &elastic : nullptr);
+  if (cutting || energy) {
+    SpringPassOptions closing;
+    closing.cut = cutting, closing.energy = energy, closing.forces = explicit_forces;
+    const SpringPassResult r = spring_pass(w, closing);
+    cut = r.cut;
+    if (energy) elastic = r.elastic;
+    w.spring_forces_ready = explicit_forces;
+  }
 
   // With the energy on, its sums touch every position and velocity, and a
   // non-finite one makes them non-finite: the arrays are scanned only then.

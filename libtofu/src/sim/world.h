@@ -1,12 +1,13 @@
 // The mutable state of one simulation (struct tofu_world) and the steps of
-// its tick, one file each: tool_motion, contact, spring_forces, integrate_*,
-// cutting, reaction, energy; tick.cpp runs them in order.
+// its tick, one file each: tool_motion, contact, spring_pass (eq 5, eq 8),
+// integrate_*, reaction, energy; tick.cpp runs them in order.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "core/aligned.h"
 #include "mesh/mesh.h"
 #include "sim/pose.h"
 #include "sim/tool_shape.h"
@@ -91,7 +92,16 @@ struct tofu_world {
   std::vector<double> masses;        // m_i
   std::vector<double> damping;       // c_i, eq 2
   std::vector<uint8_t> hold;         // tofu::NodeHold
-  std::vector<double> forces;        // 3n scratch of spring_forces.h: eq 5 + gravity
+  // The spring pass (sim/spring_pass.h): eq 5 per spring as (fx, fy, fz, 0),
+  // and each node's springs, those it is the first end of before
+  // gather_split[i], within the mesh's node_spring_offset ranges.
+  tofu::AlignedVector<double> spring_force;  // 4s
+  std::vector<uint32_t> gather_spring;       // 2s
+  std::vector<uint32_t> gather_split;        // n
+  // spring_force is current for the positions but for the nodes listed in
+  // moved_nodes (moved by the tool and the ground since the last pass).
+  bool spring_forces_ready = false;
+  std::vector<uint32_t> moved_nodes;         // capacity n, never grown in a tick
   tofu::ExponentialConstants exponential;  // TOFU_INTEGRATOR_EXPONENTIAL only
   std::unique_ptr<tofu::ImplicitSolver, tofu::ImplicitSolverDeleter> implicit;  // _IMPLICIT_EULER only
   std::unique_ptr<tofu::XpbdState> xpbd;    // TOFU_INTEGRATOR_XPBD only
@@ -133,8 +143,10 @@ void move_tool(tofu_world& w, Pose* from);
 // contact.cpp (step 2): hold nodes on the tool and on the ground.
 void update_contacts(tofu_world& w, const Pose& tool_from);
 void project_sliding_contacts(tofu_world& w);
-// spring_forces.cpp: compute_spring_forces (spring_forces.h), and the sum
-// of eq 5 at one node from the current positions (contacts and eq 6).
+// spring_pass.cpp: the pass itself (spring_pass.h); its per-world arrays,
+// made once at creation; the sum of eq 5 at one node straight from the
+// current positions (contacts and eq 6).
+void build_spring_gather(tofu_world& w);
 Eigen::Vector3d spring_force_at(const tofu_world& w, uint32_t node);
 // integrate_exponential.cpp (step 3).
 void compute_exponential_constants(tofu_world& w);
@@ -148,9 +160,6 @@ void create_xpbd_state(tofu_world& w);
 void integrate_xpbd(tofu_world& w);
 // stable_time_step.cpp: the largest stable substep of the world's integrator.
 double stable_substep(const tofu_world& w);
-// cutting.cpp (step 4, eq 8): returns the number of springs cut; with
-// TOFU_FEATURE_ENERGY it also sums the elastic energy of the springs left.
-size_t cut_overstretched_springs(tofu_world& w, double* elastic_energy);
 // reaction.cpp (step 5, eqs 6-7).
 void update_reaction_force(tofu_world& w);
 // energy.cpp: kinetic + potential into the report; elastic < 0 means

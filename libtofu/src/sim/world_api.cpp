@@ -96,7 +96,7 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   w->masses.resize(n);
   w->damping.resize(n);
   w->hold.assign(n, tofu::kFree);
-  w->forces.assign(3 * n, 0.0);
+  tofu::build_spring_gather(*w);
   compute_masses_and_damping(*w);
   switch (def->integrator) {  // each integrator allocates only its own state
     case TOFU_INTEGRATOR_EXPONENTIAL: tofu::compute_exponential_constants(*w); break;
@@ -245,8 +245,8 @@ extern "C" const double* tofu_world_damping(const tofu_world* w) { return w ? w-
 extern "C" const uint8_t* tofu_world_spring_alive(const tofu_world* w) { return w ? w->spring_alive.data() : nullptr; }
 
 namespace {
-template <class T>
-size_t bytes_of(const std::vector<T>& v) {
+template <class T, class A>
+size_t bytes_of(const std::vector<T, A>& v) {
   return v.capacity() * sizeof(T);
 }
 }  // namespace
@@ -256,7 +256,8 @@ extern "C" size_t tofu_world_memory_bytes(const tofu_world* w) {
   const tofu::ExponentialConstants& k = w->exponential;
   const tofu::Snapshot& b = w->before_tick;
   return sizeof(tofu_world) + bytes_of(w->positions) + bytes_of(w->velocities) + bytes_of(w->spring_alive) +
-         bytes_of(w->masses) + bytes_of(w->damping) + bytes_of(w->hold) + bytes_of(w->forces) +
+         bytes_of(w->masses) + bytes_of(w->damping) + bytes_of(w->hold) + bytes_of(w->spring_force) +
+         bytes_of(w->gather_spring) + bytes_of(w->gather_split) + bytes_of(w->moved_nodes) +
          bytes_of(k.decay) + bytes_of(k.velocity_to_position) + bytes_of(k.force_to_velocity) +
          bytes_of(k.force_to_position) + bytes_of(w->damping_decay) + bytes_of(w->cut_length_squared) + bytes_of(w->contacts) +
          bytes_of(w->force_history) + bytes_of(b.positions) + bytes_of(b.velocities) +
@@ -283,6 +284,7 @@ extern "C" tofu_status tofu_world_set_state(tofu_world* w, const double* positio
   if (velocities) std::memmove(w->velocities.data(), velocities, n3 * sizeof(double));
   for (const auto& c : w->contacts) w->hold[c.node] = tofu::kFree;
   w->contacts.clear();
+  w->spring_forces_ready = false;
   if (w->def.features & TOFU_FEATURE_ENERGY) {
     tofu::update_energy(*w);
     w->energy_budget = w->report.kinetic_energy + w->elastic_energy;
