@@ -34,7 +34,15 @@ set_target_properties(tofu PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(tofu PRIVATE TOFU_BUILDING_LIBRARY)
 # sqrt without errno lets the hot loops vectorize; results are unchanged.
-target_compile_options(tofu PRIVATE -fno-math-errno)
+# No fused multiply-add behind the code's back: GCC would contract the
+# vector intrinsics (plain vector arithmetic inside) where the target has FMA,
+# and the scalar loops differently, and the SIMD and scalar paths must agree.
+target_compile_options(tofu PRIVATE -fno-math-errno -ffp-contract=off)
+# The spring pass's vector loop has a unit of its own, the only one built
+# with -mavx2; the library calls it when the CPU has AVX2 (sim/simd.h).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(src/sim/spring_pass_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+endif()
 target_include_directories(tofu
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -9,6 +9,7 @@ bool use_avx2() {
   static const bool use = __builtin_cpu_supports("avx2") && !std::getenv("TOFU_NO_SIMD");
   return use;
 }
+
 #endif
 
 }  // namespace tofu

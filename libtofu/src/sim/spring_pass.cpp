@@ -2,109 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
-#include "sim/simd.h"
+#include "sim/spring_kernel.h"
 
 namespace tofu {
 namespace {
 
-// A spring shorter than this has no direction: the floor keeps the scale
-// finite, and d = 0 then makes it push nowhere. Branch-free.
-constexpr double kMinLength = 1e-200;
-
-// The elastic energy is summed in four interleaved partial sums (spring e
-// into sum e % 4), added up in a fixed order at the end: the AVX2 loop
-// keeps them in one register, the scalar loop in an array, same bits.
-constexpr size_t kLanes = 4;
-
-struct Pass {
-  const double* x;       // positions, 3 per node
-  const uint32_t* ends;  // 2 per spring
-  const double* rest;    // l0
-  const double* limit2;  // (l_p l0)^2, with cutting
-  uint8_t* alive;
-  double k, half_k;
-  double* force;         // 4 per spring
-  size_t cut = 0;
-  double elastic[kLanes] = {0, 0, 0, 0};
-};
-
-// One spring, in exactly the order of the AVX2 block below.
-template <bool kCut, bool kEnergy, bool kForces>
-inline void one_spring(Pass& p, size_t e) {
-  const size_t a = 3 * size_t(p.ends[2 * e]), b = 3 * size_t(p.ends[2 * e + 1]);
-  const double dx = p.x[b] - p.x[a], dy = p.x[b + 1] - p.x[a + 1], dz = p.x[b + 2] - p.x[a + 2];
-  const double len2 = (dx * dx + dy * dy) + dz * dz;
-  if (kCut) {
-    const uint8_t keep = len2 <= p.limit2[e];
-    p.cut += p.alive[e] & !keep;
-    p.alive[e] &= keep;
-  }
-  const double len = std::sqrt(len2);
-  const double stretch = len - p.rest[e];
-  const double alive = double(p.alive[e]);
-  if (kEnergy) p.elastic[e % kLanes] += p.alive[e] ? p.half_k * stretch * stretch : 0.0;
-  if (kForces) {
-    const double scale = p.k * alive * stretch / std::max(len, kMinLength);
-    double* f = p.force + 4 * e;
-    f[0] = scale * dx, f[1] = scale * dy, f[2] = scale * dz, f[3] = scale * 0.0;
-  }
-}
-
-template <bool kCut, bool kEnergy, bool kForces>
-void springs_scalar(Pass& p, size_t first, size_t last) {
-  for (size_t e = first; e < last; ++e) one_spring<kCut, kEnergy, kForces>(p, e);
-}
-
-#if defined(TOFU_HAVE_AVX2_KERNEL)
-// Four springs at a time, from `first` (a multiple of 4); returns where the
-// scalar loop takes over.
-template <bool kCut, bool kEnergy, bool kForces>
-__attribute__((target("avx2"))) size_t springs_avx2(Pass& p, size_t first, size_t last) {
-  const __m256d k = _mm256_set1_pd(p.k), half_k = _mm256_set1_pd(p.half_k), floor = _mm256_set1_pd(kMinLength);
-  __m256d elastic = _mm256_loadu_pd(p.elastic);
-  size_t e = first;
-  for (; e + 4 <= last; e += 4) {
-    __m256d d[4];
-    const __m256d len2 = spring_vectors(p.x, p.ends, e, d);
-    if (kCut) {  // eq 8: the rare cut is written byte by byte
-      const int keep = _mm256_movemask_pd(_mm256_cmp_pd(len2, _mm256_loadu_pd(p.limit2 + e), _CMP_LE_OQ));
-      for (int j = 0; j < 4; ++j) {
-        if (keep >> j & 1) continue;
-        p.cut += p.alive[e + j];
-        p.alive[e + j] = 0;
-      }
-    }
-    int packed_alive;
-    __builtin_memcpy(&packed_alive, p.alive + e, 4);
-    const __m256d alive = _mm256_cvtepi32_pd(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(packed_alive)));
-    const __m256d len = _mm256_sqrt_pd(len2);
-    const __m256d stretch = _mm256_sub_pd(len, _mm256_loadu_pd(p.rest + e));
-    if (kEnergy) {
-      const __m256d live = _mm256_cmp_pd(alive, _mm256_setzero_pd(), _CMP_NEQ_OQ);
-      const __m256d energy = _mm256_mul_pd(_mm256_mul_pd(half_k, stretch), stretch);
-      elastic = _mm256_add_pd(elastic, _mm256_and_pd(live, energy));
-    }
-    if (kForces) {
-      alignas(32) double scale[4];
-      _mm256_store_pd(scale, _mm256_div_pd(_mm256_mul_pd(_mm256_mul_pd(k, alive), stretch), _mm256_max_pd(len, floor)));
-      double* f = p.force + 4 * e;  // broadcast from memory: the load ports are idle, the shuffle port is not
-      _mm256_store_pd(f, _mm256_mul_pd(_mm256_broadcast_sd(scale + 0), d[0]));
-      _mm256_store_pd(f + 4, _mm256_mul_pd(_mm256_broadcast_sd(scale + 1), d[1]));
-      _mm256_store_pd(f + 8, _mm256_mul_pd(_mm256_broadcast_sd(scale + 2), d[2]));
-      _mm256_store_pd(f + 12, _mm256_mul_pd(_mm256_broadcast_sd(scale + 3), d[3]));
-    }
-  }
-  _mm256_storeu_pd(p.elastic, elastic);
-  return e;
-}
-#endif
-
 template <bool kCut, bool kEnergy, bool kForces>
 void run(Pass& p, size_t count) {
-  size_t done = 0;
+  constexpr unsigned what = (kCut ? kPassCut : 0) | (kEnergy ? kPassEnergy : 0) | (kForces ? kPassForces : 0);
 #if defined(TOFU_HAVE_AVX2_KERNEL)
-  if (use_avx2()) done = springs_avx2<kCut, kEnergy, kForces>(p, 0, count);
+  const size_t done = use_avx2() ? springs_avx2(p, count, what) : 0;
+#else
+  const size_t done = 0;
 #endif
   springs_scalar<kCut, kEnergy, kForces>(p, done, count);
 }
@@ -129,6 +40,11 @@ SpringPassResult spring_pass(tofu_world& w, const SpringPassOptions& o) {
   }
   w.spring_forces_ready = false;
   return {p.cut, (p.elastic[0] + p.elastic[1]) + (p.elastic[2] + p.elastic[3])};
+}
+
+bool carry_spring_forces() {
+  static const bool carry = !std::getenv("TOFU_FRESH_SPRING_FORCES");
+  return carry;
 }
 
 void patch_spring_forces(tofu_world& w) {

@@ -149,7 +149,7 @@ tofu_status tick(tofu_world& w) {
     const SpringPassResult r = spring_pass(w, closing);
     cut = r.cut;
     if (energy) elastic = r.elastic;
-    w.spring_forces_ready = explicit_forces;
+    w.spring_forces_ready = explicit_forces && carry_spring_forces();
   }
 
   // With the energy on, its sums touch every position and velocity, and a
