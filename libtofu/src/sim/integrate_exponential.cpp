@@ -88,15 +88,34 @@ __attribute__((target("avx2"))) void integrate_nodes_avx2(tofu_world& w) {
   const uint8_t* hold = w.hold.data();
   const double g[3] = {w.def.gravity[0], w.def.gravity[1], w.def.gravity[2]};
   const double* sf = w.spring_force.data();
-  const uint32_t* springs = w.gather_spring.data();
-  const uint32_t* offset = w.mesh->node_spring_offset.data();
-  const uint32_t* split = w.gather_split.data();
+  const SpringGather& gt = w.gather;
+  const uint32_t plus_width = gt.plus_width, minus_width = gt.minus_width, width = plus_width + minus_width;
+  const uint32_t* over = gt.overflow.data();
+  const uint32_t* over_offset = gt.overflow_offset.data();
+  const uint32_t* over_split = gt.overflow_split.data();
   for (size_t i = 0; i < n; ++i) {
     if (hold[i] == kStuck) continue;
     const double m = mass[i];
-    __m256d sum = _mm256_setr_pd(m * g[0], m * g[1], m * g[2], 0.0);
-    for (uint32_t j = offset[i]; j < split[i]; ++j) sum = _mm256_add_pd(sum, _mm256_load_pd(sf + 4 * size_t(springs[j])));
-    for (uint32_t j = split[i]; j < offset[i + 1]; ++j) sum = _mm256_sub_pd(sum, _mm256_load_pd(sf + 4 * size_t(springs[j])));
+    const uint32_t* row = gt.rows.data() + i * width;
+    const __m256d weight = _mm256_setr_pd(m * g[0], m * g[1], m * g[2], 0.0);
+    __m256d p0 = _mm256_setzero_pd(), p1 = p0, q0 = p0, q1 = p0;  // node_force's four chains
+#define TOFU_RECORD(e) _mm256_load_pd(sf + 4 * size_t(e))
+    uint32_t j = 0;
+    for (; j + 2 <= plus_width; j += 2) {
+      p0 = _mm256_add_pd(p0, TOFU_RECORD(row[j]));
+      p1 = _mm256_add_pd(p1, TOFU_RECORD(row[j + 1]));
+    }
+    if (j < plus_width) p0 = _mm256_add_pd(p0, TOFU_RECORD(row[j]));
+    for (uint32_t o = over_offset[i]; o < over_split[i]; ++o) p0 = _mm256_add_pd(p0, TOFU_RECORD(over[o]));
+    const uint32_t* minus = row + plus_width;
+    for (j = 0; j + 2 <= minus_width; j += 2) {
+      q0 = _mm256_add_pd(q0, TOFU_RECORD(minus[j]));
+      q1 = _mm256_add_pd(q1, TOFU_RECORD(minus[j + 1]));
+    }
+    if (j < minus_width) q0 = _mm256_add_pd(q0, TOFU_RECORD(minus[j]));
+    for (uint32_t o = over_split[i]; o < over_offset[i + 1]; ++o) q0 = _mm256_add_pd(q0, TOFU_RECORD(over[o]));
+#undef TOFU_RECORD
+    const __m256d sum = _mm256_sub_pd(_mm256_add_pd(weight, _mm256_add_pd(p0, p1)), _mm256_add_pd(q0, q1));
     alignas(32) double f[4];
     _mm256_store_pd(f, sum);
     for (int d = 0; d < 3; ++d) {

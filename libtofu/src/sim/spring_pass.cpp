@@ -57,20 +57,44 @@ void patch_spring_forces(tofu_world& w) {
   w.moved_nodes.clear();
 }
 
+// Row widths: the largest count at a node, but at most kMaxRowWidth, so a
+// mesh with a few very busy nodes keeps small rows and lists their extra
+// springs in the overflow.
+constexpr uint32_t kMaxRowWidth = 8;
+
 void build_spring_gather(tofu_world& w) {
   const tofu_mesh& mesh = *w.mesh;
-  const size_t n = mesh.node_count();
-  w.gather_spring.resize(mesh.node_spring_slot.size());
-  w.gather_split.resize(n);
+  const size_t n = mesh.node_count(), s = mesh.spring_count();
+  std::vector<uint32_t> plus(n, 0), minus(n, 0);
+  for (size_t e = 0; e < s; ++e) ++plus[mesh.springs[2 * e]], ++minus[mesh.springs[2 * e + 1]];
+  SpringGather& gt = w.gather;
+  gt.plus_width = std::min(kMaxRowWidth, n ? *std::max_element(plus.begin(), plus.end()) : 0u);
+  gt.minus_width = std::min(kMaxRowWidth, n ? *std::max_element(minus.begin(), minus.end()) : 0u);
+  const uint32_t width = gt.plus_width + gt.minus_width;
+  gt.rows.assign(n * width, uint32_t(s));  // s: the zero record
+  gt.overflow_offset.assign(n + 1, 0);
+  gt.overflow_split.assign(n, 0);
+  gt.overflow.clear();
   for (size_t i = 0; i < n; ++i) {
-    uint32_t out = mesh.node_spring_offset[i];
-    for (int second = 0; second < 2; ++second) {
-      if (second) w.gather_split[i] = out;
-      for (uint32_t j = mesh.node_spring_offset[i]; j < mesh.node_spring_offset[i + 1]; ++j)
-        if ((mesh.node_spring_slot[j] & 1) == uint32_t(second)) w.gather_spring[out++] = mesh.node_spring_slot[j] >> 1;
+    uint32_t* row = gt.rows.data() + i * width;
+    uint32_t in_plus = 0, in_minus = 0;
+    std::vector<uint32_t> extra_minus;
+    // The mesh lists each node's springs in spring order (node_spring_slot).
+    for (uint32_t j = mesh.node_spring_offset[i]; j < mesh.node_spring_offset[i + 1]; ++j) {
+      const uint32_t slot = mesh.node_spring_slot[j], e = slot >> 1;
+      if ((slot & 1) == 0) {
+        if (in_plus < gt.plus_width) row[in_plus++] = e;
+        else gt.overflow.push_back(e);
+      } else {
+        if (in_minus < gt.minus_width) row[gt.plus_width + in_minus++] = e;
+        else extra_minus.push_back(e);
+      }
     }
+    gt.overflow_split[i] = uint32_t(gt.overflow.size());
+    gt.overflow.insert(gt.overflow.end(), extra_minus.begin(), extra_minus.end());
+    gt.overflow_offset[i + 1] = uint32_t(gt.overflow.size());
   }
-  w.spring_force.assign(4 * mesh.spring_count(), 0.0);
+  w.spring_force.assign(4 * (s + 1), 0.0);
   w.moved_nodes.reserve(n);
 }
 

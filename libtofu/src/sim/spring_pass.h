@@ -42,22 +42,29 @@ void patch_spring_forces(tofu_world& w);
 // compute eq 5 afresh instead: tests/check_simd.cmake checks both agree.
 bool carry_spring_forces();
 
-// m_i g + the sum of eq 5 at node i, from w.spring_force.
+// m_i g + the sum of eq 5 at node i, from w.spring_force. The sums run in
+// four independent chains (so the vector loop need not wait for each add):
+// plus springs at even and odd row places, minus likewise, the overflow
+// into the even chains; f = (m g + (P0 + P1)) - (M0 + M1). The vector
+// loop (integrate_exponential.cpp) adds in exactly this order.
 inline void node_force(const tofu_world& w, size_t i, double f[3]) {
   const double m = w.masses[i];
   const double* g = w.def.gravity;
-  f[0] = m * g[0], f[1] = m * g[1], f[2] = m * g[2];
   const double* sf = w.spring_force.data();
-  const uint32_t* springs = w.gather_spring.data();
-  const uint32_t first = w.mesh->node_spring_offset[i], split = w.gather_split[i], last = w.mesh->node_spring_offset[i + 1];
-  for (uint32_t j = first; j < split; ++j) {
-    const double* fe = sf + 4 * size_t(springs[j]);
-    f[0] += fe[0], f[1] += fe[1], f[2] += fe[2];
-  }
-  for (uint32_t j = split; j < last; ++j) {
-    const double* fe = sf + 4 * size_t(springs[j]);
-    f[0] -= fe[0], f[1] -= fe[1], f[2] -= fe[2];
-  }
+  const SpringGather& gt = w.gather;
+  const uint32_t* row = gt.rows.data() + i * (gt.plus_width + gt.minus_width);
+  const uint32_t* over = gt.overflow.data();
+  const uint32_t o0 = gt.overflow_offset[i], split = gt.overflow_split[i], o1 = gt.overflow_offset[i + 1];
+  double p[2][3] = {{0, 0, 0}, {0, 0, 0}}, q[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  auto add = [sf](double* to, uint32_t e) {
+    const double* fe = sf + 4 * size_t(e);
+    to[0] += fe[0], to[1] += fe[1], to[2] += fe[2];
+  };
+  for (uint32_t j = 0; j < gt.plus_width; ++j) add(p[j & 1], row[j]);
+  for (uint32_t j = o0; j < split; ++j) add(p[0], over[j]);
+  for (uint32_t j = 0; j < gt.minus_width; ++j) add(q[j & 1], row[gt.plus_width + j]);
+  for (uint32_t j = split; j < o1; ++j) add(q[0], over[j]);
+  for (int d = 0; d < 3; ++d) f[d] = (m * g[d] + (p[0][d] + p[1][d])) - (q[0][d] + q[1][d]);
 }
 
 }  // namespace tofu

@@ -67,6 +67,20 @@ struct XpbdState {
   std::vector<double> lambda;    // per spring: accumulated Lagrange multiplier
 };
 
+// Each node's springs for its sum of eq 5 (sim/spring_pass.h): `plus` those
+// it is the first end of (+F), `minus` the second (-F). The first
+// plus_width and minus_width of each sit in a fixed-width row per node,
+// padded with the zero record s, so the loops over them have the same trip
+// count at every node; a node with more has the rest in the overflow
+// lists (CSR; plus before overflow_split[i]). Built once per world.
+struct SpringGather {
+  uint32_t plus_width = 0, minus_width = 0;
+  std::vector<uint32_t> rows;             // n (plus_width + minus_width)
+  std::vector<uint32_t> overflow_offset;  // n + 1
+  std::vector<uint32_t> overflow_split;   // n
+  std::vector<uint32_t> overflow;
+};
+
 // Everything a failed tick must put back.
 struct Snapshot {
   std::vector<double> positions, velocities;
@@ -93,11 +107,9 @@ struct tofu_world {
   std::vector<double> damping;       // c_i, eq 2
   std::vector<uint8_t> hold;         // tofu::NodeHold
   // The spring pass (sim/spring_pass.h): eq 5 per spring as (fx, fy, fz, 0),
-  // and each node's springs, those it is the first end of before
-  // gather_split[i], within the mesh's node_spring_offset ranges.
-  tofu::AlignedVector<double> spring_force;  // 4s
-  std::vector<uint32_t> gather_spring;       // 2s
-  std::vector<uint32_t> gather_split;        // n
+  // plus one zero record at the end (index s) that pads the gather rows.
+  tofu::AlignedVector<double> spring_force;  // 4 (s + 1)
+  tofu::SpringGather gather;
   // spring_force is current for the positions but for the nodes listed in
   // moved_nodes (moved by the tool and the ground since the last pass).
   bool spring_forces_ready = false;
