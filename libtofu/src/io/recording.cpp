@@ -379,42 +379,68 @@ void read_mesh_into(const tofu_recording_reader& r, double* rest_positions, uint
   }
 }
 
-// One frame of one series; its shape and storage are checked again first
+// One series of frames, opened with its shape and storage checked again
 // (open_checked), so even an unchecked file cannot make libhdf5 over-read.
-void read_row(hid_t group, const char* name, H5T_class_t cls, hid_t mem_type, hsize_t index,
-              const std::vector<hsize_t>& inner, void* out, const std::string& file) {
-  std::vector<hsize_t> dims, expect{0};
-  expect.insert(expect.end(), inner.begin(), inner.end());
-  Handle d = tofu::h5::open_checked(group, name, cls, dims, expect, file);
-  if (index >= dims[0]) raise(TOFU_E_PARSE, file + ": /frames/" + name + " is too short");
-  std::vector<hsize_t> start{index}, count{1};
-  for (hsize_t x : inner) start.push_back(0), count.push_back(x);
-  Handle fs = tofu::h5::space(H5Dget_space(d.get()));
-  if (H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0)
-    raise(TOFU_E_PARSE, file + ": /frames/" + name + " is too short");
-  Handle ms = tofu::h5::space(H5Screate_simple(int(count.size()), count.data(), nullptr));
-  if (H5Dread(d.get(), mem_type, ms.get(), fs.get(), H5P_DEFAULT, out) < 0)
-    raise(TOFU_E_IO, file + ": cannot read /frames/" + name + " (truncated file?)");
-}
+struct SeriesReader {
+  const char* name;
+  hid_t mem_type;
+  std::vector<hsize_t> inner;
+  Handle d;
+  hsize_t length = 0;
 
-void read_frame_into(const tofu_recording_reader& r, uint64_t index, tofu_recording_frame* f) {
-  const hid_t g = r.frames_group.get();
-  const std::string& p = r.path;
-  tofu_recording_frame v = *f;
-  read_row(g, "time", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {}, &v.time, p);
-  read_row(g, "tick", H5T_INTEGER, H5T_NATIVE_UINT64, index, {}, &v.tick, p);
-  if (f->positions)
-    read_row(g, "positions", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {r.info.node_count, 3}, f->positions, p);
-  if (f->spring_alive)
-    read_row(g, "spring_alive", H5T_INTEGER, H5T_NATIVE_UINT8, index, {r.info.spring_count}, f->spring_alive, p);
-  read_row(g, "tool_position", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {3}, v.tool_position, p);
-  read_row(g, "tool_orientation", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {4}, v.tool_orientation, p);
-  read_row(g, "force", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {3}, v.force, p);
-  read_row(g, "force_filtered", H5T_FLOAT, H5T_NATIVE_DOUBLE, index, {3}, v.force_filtered, p);
-  *f = v;
-}
+  SeriesReader(hid_t group, const char* n, H5T_class_t cls, hid_t mtype, std::vector<hsize_t> inner_dims,
+               const std::string& file)
+      : name(n), mem_type(mtype), inner(std::move(inner_dims)) {
+    std::vector<hsize_t> dims, expect{0};
+    expect.insert(expect.end(), inner.begin(), inner.end());
+    d = tofu::h5::open_checked(group, name, cls, dims, expect, file);
+    length = dims[0];
+  }
 
-// In the child: everything a reader can later be asked for.
+  // Frame `index` into out (the inner dimensions' values).
+  void read(hsize_t index, void* out, const std::string& file) const {
+    if (index >= length) raise(TOFU_E_PARSE, file + ": /frames/" + name + " is too short");
+    std::vector<hsize_t> start{index}, count{1};
+    for (hsize_t x : inner) start.push_back(0), count.push_back(x);
+    Handle fs = tofu::h5::space(H5Dget_space(d.get()));
+    if (H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0)
+      raise(TOFU_E_PARSE, file + ": /frames/" + name + " is too short");
+    Handle ms = tofu::h5::space(H5Screate_simple(int(count.size()), count.data(), nullptr));
+    if (H5Dread(d.get(), mem_type, ms.get(), fs.get(), H5P_DEFAULT, out) < 0)
+      raise(TOFU_E_IO, file + ": cannot read /frames/" + name + " (truncated file?)");
+  }
+};
+
+// The eight series, opened once; read_frame reads one frame of each.
+struct FrameReader {
+  SeriesReader time, tick, positions, alive, tool_position, tool_orientation, force, filtered;
+
+  explicit FrameReader(const tofu_recording_reader& r)
+      : time(r.frames_group.get(), "time", H5T_FLOAT, H5T_NATIVE_DOUBLE, {}, r.path),
+        tick(r.frames_group.get(), "tick", H5T_INTEGER, H5T_NATIVE_UINT64, {}, r.path),
+        positions(r.frames_group.get(), "positions", H5T_FLOAT, H5T_NATIVE_DOUBLE, {r.info.node_count, 3}, r.path),
+        alive(r.frames_group.get(), "spring_alive", H5T_INTEGER, H5T_NATIVE_UINT8, {r.info.spring_count}, r.path),
+        tool_position(r.frames_group.get(), "tool_position", H5T_FLOAT, H5T_NATIVE_DOUBLE, {3}, r.path),
+        tool_orientation(r.frames_group.get(), "tool_orientation", H5T_FLOAT, H5T_NATIVE_DOUBLE, {4}, r.path),
+        force(r.frames_group.get(), "force", H5T_FLOAT, H5T_NATIVE_DOUBLE, {3}, r.path),
+        filtered(r.frames_group.get(), "force_filtered", H5T_FLOAT, H5T_NATIVE_DOUBLE, {3}, r.path) {}
+
+  void read_frame(const std::string& p, uint64_t index, tofu_recording_frame* f) const {
+    tofu_recording_frame v = *f;
+    time.read(index, &v.time, p);
+    tick.read(index, &v.tick, p);
+    if (f->positions) positions.read(index, f->positions, p);
+    if (f->spring_alive) alive.read(index, f->spring_alive, p);
+    tool_position.read(index, v.tool_position, p);
+    tool_orientation.read(index, v.tool_orientation, p);
+    force.read(index, v.force, p);
+    filtered.read(index, v.force_filtered, p);
+    *f = v;
+  }
+};
+
+// In the child: everything a reader can later be asked for, with the same
+// reads (each frame of each series as its own hyperslab).
 void read_everything(tofu_recording_reader& r) {
   open_reader(r);
   const tofu_recording_info& i = r.info;
@@ -422,12 +448,13 @@ void read_everything(tofu_recording_reader& r) {
   std::vector<uint32_t> springs(2 * i.spring_count), tets(4 * i.tet_count);
   std::vector<uint8_t> flags(i.node_count), alive(i.spring_count);
   read_mesh_into(r, rest.data(), springs.data(), tets.data(), flags.data());
+  const FrameReader frames(r);
   for (uint64_t k = 0; k < i.frame_count; ++k) {
     tofu_recording_frame f{};
     f.struct_size = sizeof f;
     f.positions = positions.data();
     f.spring_alive = alive.data();
-    read_frame_into(r, k, &f);
+    frames.read_frame(r.path, k, &f);
   }
 }
 
@@ -481,7 +508,7 @@ extern "C" tofu_status tofu_recording_read_frame(const tofu_recording_reader* r,
     return fail(TOFU_E_INVALID_ARGUMENT, "frame %llu does not exist: the recording has %llu",
                 (unsigned long long)index, (unsigned long long)r->info.frame_count);
   TOFU_H5_BEGIN
-  read_frame_into(*r, index, f);
+  FrameReader(*r).read_frame(r->path, index, f);
   return TOFU_OK;
   TOFU_H5_END
 }
