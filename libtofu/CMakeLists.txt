@@ -58,7 +58,7 @@ endif()
 target_compile_definitions(tofu PRIVATE
   TOFU_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/tofu/plugins")
 if(TOFU_HAVE_HDF5)
-  target_link_libraries(tofu PRIVATE HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+  target_link_libraries(tofu PRIVATE HDF5::HDF5)
   target_compile_definitions(tofu PRIVATE TOFU_HAVE_HDF5=1)
 endif()
 if(TOFU_HAVE_OSMESA)

@@ -1,7 +1,5 @@
 #include "io/h5_image.h"
 
-#include <hdf5_hl.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -41,10 +39,42 @@ Image load_image(const std::string& path) {
   return im;
 }
 
+namespace {
+
+// File-image callbacks that let the core driver read the Image's bytes in
+// place: every "allocation" of the image is those bytes, every copy of them
+// onto themselves a no-op, and nothing is freed (the Image owns them).
+// Read-only: growing the image (a write) fails. (H5LTopen_file_image does
+// the same but leaks 72 bytes per open in libhdf5 1.10.8.)
+const Image& of(void* udata) { return *static_cast<const Image*>(udata); }
+void* image_malloc(size_t size, H5FD_file_image_op_t, void* udata) {
+  const Image& im = of(udata);
+  return size == im.bytes.size() ? const_cast<unsigned char*>(im.bytes.data()) : nullptr;
+}
+void* image_memcpy(void* dest, const void* src, size_t size, H5FD_file_image_op_t, void* udata) {
+  const Image& im = of(udata);
+  return dest == src && dest == im.bytes.data() && size <= im.bytes.size() ? dest : nullptr;
+}
+void* image_realloc(void*, size_t, H5FD_file_image_op_t, void*) { return nullptr; }
+herr_t image_free(void*, H5FD_file_image_op_t, void*) { return 0; }
+void* udata_copy(void* udata) { return udata; }
+herr_t udata_free(void*) { return 0; }
+
+}  // namespace
+
 Handle open_image(const Image& image) {
-  // DONT_COPY: HDF5 reads our buffer in place; DONT_RELEASE: we free it.
-  const unsigned flags = H5LT_FILE_IMAGE_DONT_COPY | H5LT_FILE_IMAGE_DONT_RELEASE;
-  Handle f = file(H5LTopen_file_image(const_cast<unsigned char*>(image.bytes.data()), image.bytes.size(), flags));
+  void* udata = const_cast<Image*>(&image);
+  H5FD_file_image_callbacks_t cb = {image_malloc, image_memcpy, image_realloc, image_free,
+                                    udata_copy,   udata_free,   udata};
+  // Each open a name of its own: the core driver tells open files apart by name.
+  static unsigned long serial = 0;  // under io_mutex
+  const std::string name = "tofu-image-" + std::to_string(++serial);
+  Handle fapl = plist(H5Pcreate(H5P_FILE_ACCESS));
+  Handle f;
+  if (fapl.ok() && !image.bytes.empty() && H5Pset_fapl_core(fapl.get(), 65536, 0) >= 0 &&
+      H5Pset_file_image_callbacks(fapl.get(), &cb) >= 0 &&
+      H5Pset_file_image(fapl.get(), const_cast<unsigned char*>(image.bytes.data()), image.bytes.size()) >= 0)
+    f = file(H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.get()));
   if (!f.ok()) raise(TOFU_E_IO, image.path + ": HDF5 could not open it (truncated or damaged?)");
   return f;
 }

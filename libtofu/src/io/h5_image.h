@@ -24,8 +24,9 @@ struct Image {
 // TOFU_E_PARSE if it has no HDF5 signature (empty, text, truncated).
 Image load_image(const std::string& path);
 
-// Opens the image read-only without copying it: the image must outlive
-// the returned file handle (and every object opened from it).
+// Opens the image read-only without copying it (the core driver reads the
+// bytes in place): the image must outlive, and stay where it is, as long as
+// the returned file handle and every object opened from it.
 Handle open_image(const Image& image);
 
 }  // namespace tofu::h5
