@@ -45,7 +45,8 @@ python: deps
 	  --no-build-isolation ./bindings/python
 
 # Sanitizer configurations, each in its own build folder (CI runs tsan):
-#   make tsan   the devices and the real-time runner under ThreadSanitizer
+#   make tsan   the devices, the real-time runner and the tick's worker
+#               threads under ThreadSanitizer
 #   make asan   the whole C/C++ suite under AddressSanitizer + UBSan
 SANITIZER_ARGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOFU_BUILD_BENCH=OFF -DTOFU_BUILD_EXAMPLES=OFF \
   -DTOFU_WITH_SWIG=OFF
@@ -56,7 +57,7 @@ tsan: deps
 	@cmake --build build-tsan -j$(JOBS) > build-tsan.build.log 2>&1 \
 	  || { tail -40 build-tsan.build.log; exit 1; }
 	@cd build-tsan && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
-	  ctest --output-on-failure -R '^(Runner|Device|Safety|Simulated)' --timeout 600
+	  ctest --output-on-failure -R '^(Runner|Device|Safety|Simulated|Determinism\.AnyThread)' --timeout 600
 asan: deps
 	@cmake -S . -B build-asan $(SANITIZER_ARGS) \
 	  -DCMAKE_C_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" \

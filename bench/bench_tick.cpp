@@ -102,10 +102,11 @@ void press(benchmark::State& state, uint32_t features, uint32_t substeps) {
 }
 
 // A block without a tool.
-void free_block(benchmark::State& state, int which, uint32_t features) {
+void free_block(benchmark::State& state, int which, uint32_t features, uint32_t threads) {
   const tofu_mesh* mesh = mesh_of(which);
   if (!mesh) return state.SkipWithError("mesh build failed");
-  const tofu_world_def def = world_def(mesh, features);
+  tofu_world_def def = world_def(mesh, features);
+  def.threads = threads;
   WorldPtr w;
   if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) return state.SkipWithError(tofu_last_error());
   for (auto _ : state) tofu_world_step(w.w, 1);
@@ -192,8 +193,13 @@ void register_all() {
     const double min_time = which == 3 ? 1.0 : 0.3;
     const benchmark::TimeUnit unit = which >= 2 ? benchmark::kMillisecond : benchmark::kMicrosecond;
     for (uint32_t f : {uint32_t(TOFU_FEATURE_ALL), uint32_t(0), kReferenceFeatures})
-      RegisterBenchmark(("free/" + m + "/" + feature_name(f)).c_str(), free_block, which, f)
+      RegisterBenchmark(("free/" + m + "/" + feature_name(f)).c_str(), free_block, which, f, 1u)
           ->Unit(unit)->MinTime(min_time);
+    // Two threads (tofu_world_def.threads): timed by the wall clock, since
+    // the process's CPU time then counts both.
+    if (which >= 2)
+      RegisterBenchmark(("free/" + m + "/none/threads:2").c_str(), free_block, which, 0u, 2u)
+          ->Unit(unit)->MinTime(min_time)->UseRealTime();
     RegisterBenchmark(("reference/" + m).c_str(), reference, which)->Unit(unit)->MinTime(min_time);
 #ifdef TOFU_BENCH_HAVE_BULLET
     RegisterBenchmark(("bullet/" + m).c_str(), bullet, which)->Unit(unit)->MinTime(min_time);

@@ -10,7 +10,9 @@
 //
 // Output: one JSON object per line ({"edge":..,"springs":..,"ticks_per_s":..}),
 // then {"largest_springs":..}. Options: --start EDGE (m, 0.03: the cube),
-// --max EDGE (m, 0.25), --rate HZ (1000).
+// --max EDGE (m, 0.25), --rate HZ (1000), --threads N (tofu_world_def.threads,
+// 1; with more than one the sweep goes by wall-clock rates, since the CPU
+// time of one thread no longer measures the tick).
 #include <time.h>
 
 #include <algorithm>
@@ -62,12 +64,14 @@ void ticks_per_second(Press& p, double* cpu_rate, double* wall_rate) {
 
 int main(int argc, char** argv) {
   double edge = 0.03, max_edge = 0.25, rate = 1000;
+  uint32_t threads = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--start")) edge = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--max")) max_edge = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--rate")) rate = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--threads")) threads = uint32_t(std::atoi(argv[i + 1]));
     else {
-      std::fprintf(stderr, "usage: %s [--start EDGE_M] [--max EDGE_M] [--rate HZ]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--start EDGE_M] [--max EDGE_M] [--rate HZ] [--threads N]\n", argv[0]);
       return 2;
     }
   }
@@ -84,16 +88,19 @@ int main(int argc, char** argv) {
     }
     last_springs = mi.spring_count;
     Press p;
-    if (!make_press(mesh, world_def(mesh, kHapticFeatures), 0.003, 0, 20, &p)) return 1;
+    tofu_world_def def = world_def(mesh, kHapticFeatures);
+    def.threads = threads;
+    if (!make_press(mesh, def, 0.003, 0, 20, &p)) return 1;
     double tps = 0, wall = 0;
     ticks_per_second(p, &tps, &wall);
+    if (threads > 1) tps = wall;
     tofu_step_report r{};
     r.struct_size = sizeof r;
     tofu_world_get_report(p.world, &r);
     std::printf("{\"edge\": %.4f, \"nodes\": %zu, \"springs\": %zu, \"ticks_per_s\": %.1f, \"wall_ticks_per_s\": %.1f, "
-                "\"ns_per_spring\": %.3f, \"contacts\": %zu, \"world_bytes\": %zu}\n",
+                "\"ns_per_spring\": %.3f, \"contacts\": %zu, \"world_bytes\": %zu, \"threads\": %u}\n",
                 edge, mi.node_count, mi.spring_count, tps, wall, 1e9 / (tps * double(mi.spring_count)),
-                r.contact_count, tofu_world_memory_bytes(p.world));
+                r.contact_count, tofu_world_memory_bytes(p.world), threads);
     std::fflush(stdout);
     tofu_world_destroy(p.world);
     tofu_mesh_destroy(mesh);

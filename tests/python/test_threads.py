@@ -77,3 +77,25 @@ def test_ctrl_c_interrupts_a_long_step(cube):
     assert 0 < world.report.tick < 10_000_000
     assert elapsed < 5.0
     world.step(1)  # still usable
+
+
+def test_worker_threads_give_the_same_state(cube):
+    """World(threads=2) shares the tick with a worker thread: same bits as one."""
+    import numpy as np
+
+    stick = libtofu.Tool.round_stick()
+    states = []
+    for threads in (1, 2):
+        world = libtofu.World(cube, threads=threads)
+        world.tool = stick
+        for t in range(300):
+            world.set_tool_pose((0.0, 0.021 - 1e-5 * t, 0.0))
+            world.step(1)
+        states.append((world.positions.copy(), world.velocities.copy(), world.spring_alive.copy()))
+    for a, b in zip(states[0], states[1]):
+        assert np.array_equal(a, b)
+
+
+def test_too_many_worker_threads_are_refused(cube):
+    with pytest.raises(libtofu.InvalidArgument, match="threads"):
+        libtofu.World(cube, threads=65)

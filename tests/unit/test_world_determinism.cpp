@@ -47,9 +47,10 @@ struct Wander {
   }
 };
 
-uint64_t run_press(const tofu_mesh* mesh, tofu_integrator integrator, uint32_t ticks) {
+uint64_t run_press(const tofu_mesh* mesh, tofu_integrator integrator, uint32_t ticks, uint32_t threads = 1) {
   tofu_world_def def = tofu_world_def_default();
   def.integrator = integrator;
+  def.threads = threads;
   WorldPtr w = make_world(mesh, def);
   const tofu_tool_def stick = tofu_tool_round_stick();
   EXPECT_EQ(tofu_world_set_tool(w.get(), &stick), TOFU_OK);
@@ -60,7 +61,11 @@ uint64_t run_press(const tofu_mesh* mesh, tofu_integrator integrator, uint32_t t
     EXPECT_EQ(tofu_world_set_tool_pose(w.get(), p, q), TOFU_OK);
     EXPECT_EQ(tofu_world_step(w.get(), 1), TOFU_OK) << tofu_last_error();
   }
-  return state_hash(w.get(), mesh);
+  const tofu_step_report r = report_of(w.get());
+  uint64_t h = state_hash(w.get(), mesh);
+  h = fnv1a(h, r.tool_force, sizeof r.tool_force);
+  h = fnv1a(h, &r.kinetic_energy, sizeof r.kinetic_energy);
+  return fnv1a(h, &r.potential_energy, sizeof r.potential_energy);
 }
 
 TEST(Determinism, SameSceneGivesBitIdenticalStates) {
@@ -72,6 +77,28 @@ TEST(Determinism, SameSceneGivesBitIdenticalStates) {
     const uint64_t a = run_press(mesh.get(), integrator, 1500), b = run_press(mesh.get(), integrator, 1500);
     EXPECT_EQ(a, b) << "integrator " << int(integrator);
   }
+}
+
+// The spring and node passes cut their work into parts that do not depend
+// on the thread count (tofu_world_def.threads): the cube (four blocks of
+// springs) gives the same bits on 1, 2 and 3 threads.
+TEST(Determinism, AnyThreadCountGivesTheSameBits) {
+  MeshPtr mesh = build_mesh(tofu_mesh_def_default());
+  for (tofu_integrator integrator : {TOFU_INTEGRATOR_EXPONENTIAL, TOFU_INTEGRATOR_SYMPLECTIC_EULER}) {
+    const uint64_t one = run_press(mesh.get(), integrator, 600, 1);
+    EXPECT_EQ(run_press(mesh.get(), integrator, 600, 2), one) << "integrator " << int(integrator);
+    EXPECT_EQ(run_press(mesh.get(), integrator, 600, 3), one) << "integrator " << int(integrator);
+  }
+}
+
+TEST(Determinism, TooManyThreadsAreRefused) {
+  MeshPtr mesh = build_mesh(tofu_mesh_def_default());
+  tofu_world_def def = tofu_world_def_default();
+  def.threads = 65;
+  tofu_world* w = nullptr;
+  EXPECT_EQ(tofu_world_create(mesh.get(), &def, &w), TOFU_E_INVALID_ARGUMENT);
+  EXPECT_EQ(w, nullptr);
+  EXPECT_NE(std::strstr(tofu_last_error(), "threads"), nullptr) << tofu_last_error();
 }
 
 TEST(Determinism, TwoMeshBuildsAreIdentical) {

@@ -851,7 +851,7 @@ PYBIND11_MODULE(_core, m) {
       .def(py::init([](py::object mesh, double time_step, uint32_t substeps,
                        std::optional<tofu_material> material, int integrator, std::array<double, 3> gravity,
                        double ground_height, uint32_t force_filter_window, uint32_t features,
-                       uint32_t solver_iterations, double solver_tolerance) {
+                       uint32_t solver_iterations, double solver_tolerance, uint32_t threads) {
              Mesh& me = mesh.cast<Mesh&>();
              tofu_world_def d = tofu_world_def_default();
              d.time_step = time_step;
@@ -864,6 +864,7 @@ PYBIND11_MODULE(_core, m) {
              d.features = features;
              d.solver_iterations = solver_iterations;
              d.solver_tolerance = solver_tolerance;
+             d.threads = threads;
              auto w = std::make_unique<World>();
              tofu_status s;
              std::string msg;
@@ -882,11 +883,12 @@ PYBIND11_MODULE(_core, m) {
            "gravity"_a = std::array<double, 3>{W.gravity[0], W.gravity[1], W.gravity[2]},
            "ground_height"_a = W.ground_height, "force_filter_window"_a = W.force_filter_window,
            "features"_a = W.features, "solver_iterations"_a = W.solver_iterations,
-           "solver_tolerance"_a = W.solver_tolerance,
+           "solver_tolerance"_a = W.solver_tolerance, "threads"_a = W.threads,
            "A world on `mesh` (which it keeps alive). time_step is tau (s), substeps the\n"
            "integration steps per tick, material a Material (default: Table 1),\n"
            "integrator an Integrator, gravity m/s^2, features a Feature set;\n"
-           "solver_iterations / solver_tolerance tune XPBD and implicit Euler (0: their defaults).")
+           "solver_iterations / solver_tolerance tune XPBD and implicit Euler (0: their defaults);\n"
+           "threads: threads the tick runs on (1; worth it for large meshes, same results).")
       .def_property_readonly("mesh", [](const World& w) { return w.mesh; }, "The Mesh of this world.")
       .def_property(
           "tool", [](const World& w) { return w.tool; },
@@ -1088,7 +1090,8 @@ PYBIND11_MODULE(_core, m) {
                            "substeps"_a = w.substeps, "integrator"_a = int(w.integrator),
                            "gravity"_a = tuple_of(w.gravity), "ground_height"_a = w.ground_height,
                            "force_filter_window"_a = w.force_filter_window, "features"_a = w.features,
-                           "solver_iterations"_a = w.solver_iterations, "solver_tolerance"_a = w.solver_tolerance);
+                           "solver_iterations"_a = w.solver_iterations, "solver_tolerance"_a = w.solver_tolerance,
+                           "threads"_a = w.threads);
             const tofu_mesh_def& me = i.mesh;
             py::dict mesh("shape"_a = int(me.shape), "size"_a = tuple_of(me.size), "radius"_a = me.radius,
                           "height"_a = me.height, "origin"_a = tuple_of(me.origin),

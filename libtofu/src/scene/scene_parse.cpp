@@ -204,7 +204,7 @@ void parse_material(const json& j, tofu_scene& s) {
 
 void parse_simulation(const json& j, tofu_scene& s) {
   const Obj o(j, "simulation", {"time_step", "substeps", "integrator", "solver_iterations", "solver_tolerance",
-                                "gravity", "ground_height", "force_filter_window", "features"});
+                                "gravity", "ground_height", "force_filter_window", "features", "threads"});
   tofu_world_def& w = s.world;
   w.time_step = o.positive("time_step", w.time_step, " s");
   if (w.time_step > 1) error(o.path("time_step"), "must be <= 1 s, got " + fmt(w.time_step));
@@ -218,6 +218,7 @@ void parse_simulation(const json& j, tofu_scene& s) {
                                        integrator + "\"");
   w.solver_iterations = o.integer("solver_iterations", w.solver_iterations, 0, 1000000);
   w.solver_tolerance = o.non_negative("solver_tolerance", w.solver_tolerance);
+  w.threads = o.integer("threads", w.threads, 1, 64);
   o.vector("gravity", w.gravity, 3);
   w.ground_height = o.number("ground_height", w.ground_height);
   w.force_filter_window = o.integer("force_filter_window", w.force_filter_window, 1, 10000);

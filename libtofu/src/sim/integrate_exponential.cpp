@@ -51,13 +51,12 @@ namespace {
 
 // The free nodes' update, node by node: eq 5's sum at the node
 // (node_force), then eqs 3-4 with the node's constants.
-void integrate_nodes_scalar(tofu_world& w) {
-  const size_t n = w.masses.size();
+void integrate_nodes_scalar(tofu_world& w, size_t first, size_t last) {
   double* x = w.positions.data();
   double* v = w.velocities.data();
   const ExponentialConstants& k = w.exponential;
   const uint8_t* hold = w.hold.data();
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = first; i < last; ++i) {
     if (hold[i] == kStuck) continue;  // carried by its body for the whole tick
     double f[3];
     node_force(w, i, f);
@@ -76,8 +75,7 @@ void integrate_nodes_scalar(tofu_world& w) {
 // component in the same order, so the same bits. Positions and velocities
 // are read and written as scalars: a masked store followed by a masked load
 // of the next node's overlapping 32 bytes would stall on every node.
-__attribute__((target("avx2"))) void integrate_nodes_avx2(tofu_world& w) {
-  const size_t n = w.masses.size();
+__attribute__((target("avx2"))) void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last) {
   double* x = w.positions.data();
   double* v = w.velocities.data();
   const double* mass = w.masses.data();
@@ -93,7 +91,7 @@ __attribute__((target("avx2"))) void integrate_nodes_avx2(tofu_world& w) {
   const uint32_t* over = gt.overflow.data();
   const uint32_t* over_offset = gt.overflow_offset.data();
   const uint32_t* over_split = gt.overflow_split.data();
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = first; i < last; ++i) {
     if (hold[i] == kStuck) continue;
     const double m = mass[i];
     const uint32_t* row = gt.rows.data() + i * width;
@@ -127,15 +125,25 @@ __attribute__((target("avx2"))) void integrate_nodes_avx2(tofu_world& w) {
 }
 #endif
 
+// One thread's share of the nodes (every node is independent of the others).
+void integrate_part(void* context, unsigned part, unsigned parts) {
+  tofu_world& w = *static_cast<tofu_world*>(context);
+  const size_t n = w.masses.size(), first = n * part / parts, last = n * (part + 1) / parts;
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+  if (use_avx2())
+    integrate_nodes_avx2(w, first, last);
+  else
+#endif
+    integrate_nodes_scalar(w, first, last);
+}
+
 }  // namespace
 
 void integrate_exponential(tofu_world& w) {
-#if defined(TOFU_HAVE_AVX2_KERNEL)
-  if (use_avx2())
-    integrate_nodes_avx2(w);
+  if (w.pool)
+    w.pool->run(integrate_part, &w);
   else
-#endif
-    integrate_nodes_scalar(w);
+    integrate_part(&w, 0, 1);
   double* x = w.positions.data();
   double* v = w.velocities.data();
   const ExponentialConstants& k = w.exponential;

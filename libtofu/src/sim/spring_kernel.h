@@ -45,7 +45,7 @@ struct Pass {
 // The vector loops, one unit per instruction set; `what` holds the
 // kPass* bits. Each returns where the scalar loop takes over.
 constexpr unsigned kPassForces = 1, kPassEnergy = 2, kPassCut = 4;
-size_t springs_avx2(Pass& p, size_t count, unsigned what);  // spring_pass_avx2.cpp
+size_t springs_avx2(Pass& p, size_t first, size_t last, unsigned what);  // spring_pass_avx2.cpp
 
 namespace {
 

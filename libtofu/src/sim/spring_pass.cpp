@@ -9,37 +9,76 @@
 namespace tofu {
 namespace {
 
+// Springs [first, last), first a multiple of 4.
 template <bool kCut, bool kEnergy, bool kForces>
-void run(Pass& p, size_t count) {
+void run_range(Pass& p, size_t first, size_t last) {
   constexpr unsigned what = (kCut ? kPassCut : 0) | (kEnergy ? kPassEnergy : 0) | (kForces ? kPassForces : 0);
 #if defined(TOFU_HAVE_AVX2_KERNEL)
-  const size_t done = use_avx2() ? springs_avx2(p, count, what) : 0;
+  const size_t done = use_avx2() ? springs_avx2(p, first, last, what) : first;
 #else
-  const size_t done = 0;
+  const size_t done = first;
 #endif
-  springs_scalar<kCut, kEnergy, kForces>(p, done, count);
+  springs_scalar<kCut, kEnergy, kForces>(p, done, last);
+}
+
+using RangeFn = void (*)(Pass&, size_t, size_t);
+
+RangeFn range_fn(const SpringPassOptions& o) {
+  switch ((o.cut ? 4 : 0) | (o.energy ? 2 : 0) | (o.forces ? 1 : 0)) {
+    case 1: return run_range<false, false, true>;
+    case 2: return run_range<false, true, false>;
+    case 3: return run_range<false, true, true>;
+    case 4: return run_range<true, false, false>;
+    case 5: return run_range<true, false, true>;
+    case 6: return run_range<true, true, false>;
+    case 7: return run_range<true, true, true>;
+    default: return nullptr;
+  }
+}
+
+// One thread's share of the pass: a run of whole blocks, each block's
+// energy summed on its own (w.block_elastic) so that the total does not
+// depend on where the shares begin.
+struct PassJob {
+  tofu_world* w;
+  RangeFn range;
+  Pass base;
+  size_t cut_of_part[kMaxThreads];
+};
+
+void run_part(void* context, unsigned part, unsigned parts) {
+  PassJob& job = *static_cast<PassJob*>(context);
+  tofu_world& w = *job.w;
+  const size_t s = w.mesh->spring_count(), blocks = w.block_elastic.size();
+  size_t cut = 0;
+  for (size_t b = blocks * part / parts, end = blocks * (part + 1) / parts; b < end; ++b) {
+    Pass p = job.base;
+    job.range(p, b * kBlockSprings, std::min(s, (b + 1) * kBlockSprings));
+    w.block_elastic[b] = (p.elastic[0] + p.elastic[1]) + (p.elastic[2] + p.elastic[3]);
+    cut += p.cut;
+  }
+  job.cut_of_part[part] = cut;
 }
 
 }  // namespace
 
 SpringPassResult spring_pass(tofu_world& w, const SpringPassOptions& o) {
   const tofu_mesh& mesh = *w.mesh;
-  Pass p{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(), w.cut_length_squared.data(),
-         w.spring_alive.data(), w.def.material.spring_k, 0.5 * w.def.material.spring_k, w.spring_force.data()};
-  const size_t s = mesh.spring_count();
-  const int mode = (o.cut ? 4 : 0) | (o.energy ? 2 : 0) | (o.forces ? 1 : 0);
-  switch (mode) {
-    case 1: run<false, false, true>(p, s); break;
-    case 2: run<false, true, false>(p, s); break;
-    case 3: run<false, true, true>(p, s); break;
-    case 4: run<true, false, false>(p, s); break;
-    case 5: run<true, false, true>(p, s); break;
-    case 6: run<true, true, false>(p, s); break;
-    case 7: run<true, true, true>(p, s); break;
-    default: break;
-  }
   w.spring_forces_ready = false;
-  return {p.cut, (p.elastic[0] + p.elastic[1]) + (p.elastic[2] + p.elastic[3])};
+  PassJob job{&w, range_fn(o),
+              Pass{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(), w.cut_length_squared.data(),
+                   w.spring_alive.data(), w.def.material.spring_k, 0.5 * w.def.material.spring_k,
+                   w.spring_force.data()},
+              {}};
+  if (!job.range) return {};
+  if (w.pool)
+    w.pool->run(run_part, &job);
+  else
+    run_part(&job, 0, 1);
+  SpringPassResult r;
+  for (unsigned t = 0; t < (w.pool ? w.pool->threads() : 1u); ++t) r.cut += job.cut_of_part[t];
+  for (double e : w.block_elastic) r.elastic += e;  // in block order
+  return r;
 }
 
 bool carry_spring_forces() {
@@ -95,6 +134,7 @@ void build_spring_gather(tofu_world& w) {
     gt.overflow_offset[i + 1] = uint32_t(gt.overflow.size());
   }
   w.spring_force.assign(4 * (s + 1), 0.0);
+  w.block_elastic.assign((s + kBlockSprings - 1) / kBlockSprings, 0.0);
   w.moved_nodes.reserve(n);
 }
 

@@ -19,6 +19,11 @@
 
 namespace tofu {
 
+// The pass runs in blocks of this many springs (a multiple of 4); each
+// block's energy is summed on its own and the blocks' sums in order, which
+// is what makes the result the same for any number of threads.
+constexpr size_t kBlockSprings = 2048;
+
 struct SpringPassOptions {
   bool cut = false;     // eq 8 first: a spring longer than l_p l0 is cut
   bool energy = false;  // sum k (|d| - l0)^2 / 2 over the live springs

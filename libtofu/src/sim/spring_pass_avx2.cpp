@@ -6,15 +6,15 @@
 #if defined(__AVX2__)
 namespace tofu {
 
-size_t springs_avx2(Pass& p, size_t count, unsigned what) {
+size_t springs_avx2(Pass& p, size_t first, size_t last, unsigned what) {
   switch (what) {
-    case kPassForces: return springs_vector<false, false, true>(p, 0, count);
-    case kPassEnergy: return springs_vector<false, true, false>(p, 0, count);
-    case kPassEnergy | kPassForces: return springs_vector<false, true, true>(p, 0, count);
-    case kPassCut: return springs_vector<true, false, false>(p, 0, count);
-    case kPassCut | kPassForces: return springs_vector<true, false, true>(p, 0, count);
-    case kPassCut | kPassEnergy: return springs_vector<true, true, false>(p, 0, count);
-    case kPassCut | kPassEnergy | kPassForces: return springs_vector<true, true, true>(p, 0, count);
+    case kPassForces: return springs_vector<false, false, true>(p, first, last);
+    case kPassEnergy: return springs_vector<false, true, false>(p, first, last);
+    case kPassEnergy | kPassForces: return springs_vector<false, true, true>(p, first, last);
+    case kPassCut: return springs_vector<true, false, false>(p, first, last);
+    case kPassCut | kPassForces: return springs_vector<true, false, true>(p, first, last);
+    case kPassCut | kPassEnergy: return springs_vector<true, true, false>(p, first, last);
+    case kPassCut | kPassEnergy | kPassForces: return springs_vector<true, true, true>(p, first, last);
     default: return 0;
   }
 }

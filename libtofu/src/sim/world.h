@@ -11,6 +11,7 @@
 #include "mesh/mesh.h"
 #include "sim/pose.h"
 #include "sim/tool_shape.h"
+#include "sim/worker_pool.h"
 #include "tofu/tofu.h"
 
 namespace tofu {
@@ -110,6 +111,8 @@ struct tofu_world {
   // plus one zero record at the end (index s) that pads the gather rows.
   tofu::AlignedVector<double> spring_force;  // 4 (s + 1)
   tofu::SpringGather gather;
+  std::vector<double> block_elastic;         // per block of kBlockSprings, J
+  std::unique_ptr<tofu::WorkerPool> pool;    // def.threads > 1 only
   // spring_force is current for the positions but for the nodes listed in
   // moved_nodes (moved by the tool and the ground since the last pass).
   bool spring_forces_ready = false;

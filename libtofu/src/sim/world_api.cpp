@@ -29,6 +29,9 @@ tofu_status validate(const tofu_world_def& d) {
   if (d.solver_iterations > 1000000) return fail(TOFU_E_INVALID_ARGUMENT, "solver_iterations must be <= 1000000 (0: the integrator's default), got %u", d.solver_iterations);
   if (!(std::isfinite(d.solver_tolerance) && d.solver_tolerance >= 0 && d.solver_tolerance < 1))
     return fail(TOFU_E_INVALID_ARGUMENT, "solver_tolerance must be in [0, 1) (0: the default 1e-10), got %g", d.solver_tolerance);
+  if (d.threads > tofu::kMaxThreads)
+    return fail(TOFU_E_INVALID_ARGUMENT, "threads must be <= %u (0 or 1: the calling thread only), got %u",
+                tofu::kMaxThreads, d.threads);
   if (!tofu::finite3(d.gravity)) return fail(TOFU_E_INVALID_ARGUMENT, "gravity must be finite, got (%g, %g, %g)", d.gravity[0], d.gravity[1], d.gravity[2]);
   if (!std::isfinite(d.ground_height)) return fail(TOFU_E_INVALID_ARGUMENT, "ground_height must be finite, got %g", d.ground_height);
   if (d.force_filter_window < 1 || d.force_filter_window > 10000) return fail(TOFU_E_INVALID_ARGUMENT, "force_filter_window must be in [1, 10000] ticks, got %u", d.force_filter_window);
@@ -70,6 +73,7 @@ extern "C" tofu_world_def tofu_world_def_default(void) {
   d.ground_height = 0.0;
   d.force_filter_window = 5;
   d.features = TOFU_FEATURE_ALL;
+  d.threads = 1;
   return d;
 }
 
@@ -97,6 +101,7 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   w->damping.resize(n);
   w->hold.assign(n, tofu::kFree);
   tofu::build_spring_gather(*w);
+  if (def->threads > 1) w->pool = std::make_unique<tofu::WorkerPool>(def->threads);
   compute_masses_and_damping(*w);
   switch (def->integrator) {  // each integrator allocates only its own state
     case TOFU_INTEGRATOR_EXPONENTIAL: tofu::compute_exponential_constants(*w); break;

@@ -280,6 +280,7 @@ class World:
         features: int = Feature.ALL,
         solver_iterations: int = 0,
         solver_tolerance: float = 0.0,
+        threads: int = 1,
     ) -> None: ...
     @property
     def mesh(self) -> Mesh: ...

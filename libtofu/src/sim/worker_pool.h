@@ -1,0 +1,50 @@
+// The threads a world's tick may share its spring and node passes with
+// (tofu_world_def.threads). The work is cut into fixed parts that do not
+// depend on how many threads there are, so the results do not either.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace tofu {
+
+// tofu_world_def.threads at most.
+constexpr unsigned kMaxThreads = 64;
+
+class WorkerPool {
+ public:
+  using Job = void (*)(void* context, unsigned part, unsigned parts);
+
+  // threads - 1 workers; the caller of run() is the first thread.
+  explicit WorkerPool(unsigned threads);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  unsigned threads() const { return unsigned(workers_.size()) + 1; }
+  // job(context, part, threads()) for every part, part 0 on this thread;
+  // returns when all are done.
+  void run(Job job, void* context);
+
+ private:
+  void work(unsigned part);
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  // Pause instructions a thread spins for before it sleeps (some tens of
+  // microseconds): the passes of one tick follow each other faster than a
+  // sleeping thread wakes, while between ticks the core is given back.
+  static constexpr int kSpins = 1000;
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<unsigned> pending_{0};
+  std::atomic<bool> stop_{false};
+  Job job_ = nullptr;  // published by generation_
+  void* context_ = nullptr;
+};
+
+}  // namespace tofu
