@@ -125,7 +125,7 @@ def run_order(name):
     return (kind != 0, mesh, kind, feat, name)
 
 
-def build_report(bench, context, capacity, memory, meta):
+def build_report(bench, context, capacity, memory, meta, capacity2=()):
     def get(name):
         return bench.get(name)
 
@@ -276,11 +276,16 @@ def build_report(bench, context, capacity, memory, meta):
             s0 = sweep_rows[0] if sweep_rows else None
             got = "none: the smallest box tried" + (
                 f" ({fmt_int(s0['springs'])} springs) ran at {fmt_int(s0['ticks_per_s'])} ticks/s" if s0 else "")
+        best = c["largest_springs"]
+        cap2 = [r for r in capacity2 if "largest_springs" in r]
+        if cap2:
+            got = f"1 thread: {got}; 2 threads: {fmt_int(cap2[-1]['largest_springs'])} springs (wall clock)"
+            best = max(best, cap2[-1]["largest_springs"])
         trows.append(
             [
                 ">= 500k-spring box at 1 kHz, one substep",
                 got,
-                "met" if c["largest_springs"] >= TARGETS["capacity_springs"] else "not met",
+                "met" if best >= TARGETS["capacity_springs"] else "not met",
             ]
         )
     lines.append(table(["target", "measured", ""], trows))
@@ -314,10 +319,28 @@ def build_report(bench, context, capacity, memory, meta):
     )
     lines.append("")
 
+    # --- two threads
+    rows = []
+    for mesh in ["box100k", "box1M"]:
+        one, two = get(f"free/{mesh}/none"), get(f"free/{mesh}/none/threads:2/real_time")
+        if one and two:
+            rows.append([mesh, fmt_int(one.get("springs", 0)), fmt_time(one["real_ns"]), fmt_time(two["real_ns"]),
+                         fmt_ratio(one["real_ns"] / two["real_ns"])])
+    if rows:
+        lines.append("### Two threads (tofu_world_def.threads = 2, wall clock, features off)")
+        lines.append("")
+        lines.append(table(["mesh", "springs", "1 thread", "2 threads", "speed-up"], rows))
+        lines.append("")
+        lines.append("Wall-clock times: on a machine whose two cores are shared with other jobs they are only "
+                     "indicative. The results are the same, bit for bit, for any thread count.")
+        lines.append("")
+
     # --- capacity sweep
-    sweep = [r for r in capacity if "ticks_per_s" in r]
-    if sweep:
-        lines.append("### Largest box at 1 kHz (one substep, haptic features, stick pressing)")
+    for title, runs in (("", capacity), (", two threads (wall clock)", capacity2)):
+        sweep = [r for r in runs if "ticks_per_s" in r]
+        if not sweep:
+            continue
+        lines.append(f"### Largest box at 1 kHz (one substep, haptic features, stick pressing{title})")
         lines.append("")
         rows = [
             [
@@ -471,6 +494,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bench", required=True)
     ap.add_argument("--capacity", default="")
+    ap.add_argument("--capacity2", default="", help="the capacity sweep at --threads 2")
     ap.add_argument("--memory", default="")
     ap.add_argument("--meta", default="")
     ap.add_argument("--svg", default="")
@@ -480,7 +504,8 @@ def main():
     capacity = load_jsonl(a.capacity) if a.capacity else []
     memory = load_json(a.memory) if a.memory else {}
     meta = load_json(a.meta) if a.meta else {}
-    text = build_report(bench, context, capacity, memory, meta)
+    capacity2 = load_jsonl(a.capacity2) if a.capacity2 else []
+    text = build_report(bench, context, capacity, memory, meta, capacity2)
     print(text)
     if a.svg:
         svg_plot(bench, capacity, a.svg)

@@ -62,12 +62,15 @@ echo "== tofu_bench (Google Benchmark) ==" >&2
 head -5 "$out/bench.txt" >&2
 echo "== tofu_bench_capacity (largest box at 1 kHz) ==" >&2
 "$BUILD/bench/tofu_bench_capacity" "${cap_args[@]}" | tee "$out/capacity.jsonl" >&2
+echo "== tofu_bench_capacity --threads 2 ==" >&2
+"$BUILD/bench/tofu_bench_capacity" "${cap_args[@]}" --threads 2 | tee "$out/capacity2.jsonl" >&2
 echo "== tofu_peak_memory (1M-spring box) ==" >&2
 if [ $quick = 1 ]; then "$BUILD/bench/tofu_peak_memory" 0.072; else "$BUILD/bench/tofu_peak_memory"; fi \
   | tee "$out/peak_memory.json" >&2
 echo >&2
 
 report=(python3 "$root/bench/report.py" --bench "$out/bench.json" --capacity "$out/capacity.jsonl"
+        --capacity2 "$out/capacity2.jsonl"
         --memory "$out/peak_memory.json" --meta "$out/meta.json")
 if [ $quick = 1 ]; then
   "${report[@]}" --svg "$out/ns_per_spring.svg"

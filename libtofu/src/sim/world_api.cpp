@@ -263,7 +263,7 @@ extern "C" size_t tofu_world_memory_bytes(const tofu_world* w) {
   return sizeof(tofu_world) + bytes_of(w->positions) + bytes_of(w->velocities) + bytes_of(w->spring_alive) +
          bytes_of(w->masses) + bytes_of(w->damping) + bytes_of(w->hold) + bytes_of(w->spring_force) +
          bytes_of(w->gather.rows) + bytes_of(w->gather.overflow_offset) + bytes_of(w->gather.overflow_split) +
-         bytes_of(w->gather.overflow) + bytes_of(w->moved_nodes) +
+         bytes_of(w->gather.overflow) + bytes_of(w->moved_nodes) + bytes_of(w->block_elastic) +
          bytes_of(k.decay) + bytes_of(k.velocity_to_position) + bytes_of(k.force_to_velocity) +
          bytes_of(k.force_to_position) + bytes_of(w->damping_decay) + bytes_of(w->cut_length_squared) + bytes_of(w->contacts) +
          bytes_of(w->force_history) + bytes_of(b.positions) + bytes_of(b.velocities) +
