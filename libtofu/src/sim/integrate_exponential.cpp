@@ -97,7 +97,7 @@ __attribute__((target("avx2"))) void integrate_nodes_avx2(tofu_world& w, size_t 
     const uint32_t* row = gt.rows.data() + i * width;
     const __m256d weight = _mm256_setr_pd(m * g[0], m * g[1], m * g[2], 0.0);
     __m256d p0 = _mm256_setzero_pd(), p1 = p0, q0 = p0, q1 = p0;  // node_force's four chains
-#define TOFU_RECORD(e) _mm256_load_pd(sf + 4 * size_t(e))
+#define TOFU_RECORD(offset) _mm256_load_pd(sf + (offset))
     uint32_t j = 0;
     for (; j + 2 <= plus_width; j += 2) {
       p0 = _mm256_add_pd(p0, TOFU_RECORD(row[j]));

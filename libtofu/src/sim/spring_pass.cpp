@@ -110,7 +110,7 @@ void build_spring_gather(tofu_world& w) {
   gt.plus_width = std::min(kMaxRowWidth, n ? *std::max_element(plus.begin(), plus.end()) : 0u);
   gt.minus_width = std::min(kMaxRowWidth, n ? *std::max_element(minus.begin(), minus.end()) : 0u);
   const uint32_t width = gt.plus_width + gt.minus_width;
-  gt.rows.assign(n * width, uint32_t(s));  // s: the zero record
+  gt.rows.assign(n * width, uint32_t(4 * s));  // the zero record
   gt.overflow_offset.assign(n + 1, 0);
   gt.overflow_split.assign(n, 0);
   gt.overflow.clear();
@@ -120,7 +120,7 @@ void build_spring_gather(tofu_world& w) {
     std::vector<uint32_t> extra_minus;
     // The mesh lists each node's springs in spring order (node_spring_slot).
     for (uint32_t j = mesh.node_spring_offset[i]; j < mesh.node_spring_offset[i + 1]; ++j) {
-      const uint32_t slot = mesh.node_spring_slot[j], e = slot >> 1;
+      const uint32_t slot = mesh.node_spring_slot[j], e = 4 * (slot >> 1);  // the record's offset
       if ((slot & 1) == 0) {
         if (in_plus < gt.plus_width) row[in_plus++] = e;
         else gt.overflow.push_back(e);

@@ -61,8 +61,8 @@ inline void node_force(const tofu_world& w, size_t i, double f[3]) {
   const uint32_t* over = gt.overflow.data();
   const uint32_t o0 = gt.overflow_offset[i], split = gt.overflow_split[i], o1 = gt.overflow_offset[i + 1];
   double p[2][3] = {{0, 0, 0}, {0, 0, 0}}, q[2][3] = {{0, 0, 0}, {0, 0, 0}};
-  auto add = [sf](double* to, uint32_t e) {
-    const double* fe = sf + 4 * size_t(e);
+  auto add = [sf](double* to, uint32_t e) {  // e: the record's offset, 4 x the spring
+    const double* fe = sf + e;
     to[0] += fe[0], to[1] += fe[1], to[2] += fe[2];
   };
   for (uint32_t j = 0; j < gt.plus_width; ++j) add(p[j & 1], row[j]);

@@ -73,7 +73,9 @@ struct XpbdState {
 // plus_width and minus_width of each sit in a fixed-width row per node,
 // padded with the zero record s, so the loops over them have the same trip
 // count at every node; a node with more has the rest in the overflow
-// lists (CSR; plus before overflow_split[i]). Built once per world.
+// lists (CSR; plus before overflow_split[i]). Entries are the records'
+// offsets in spring_force (4 e), which x86 addressing scales for free.
+// Built once per world.
 struct SpringGather {
   uint32_t plus_width = 0, minus_width = 0;
   std::vector<uint32_t> rows;             // n (plus_width + minus_width)

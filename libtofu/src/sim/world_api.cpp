@@ -87,6 +87,9 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
     return fail(TOFU_E_INVALID_ARGUMENT, "def.struct_size %u is smaller than %zu: start from tofu_world_def_default()",
                 def->struct_size, sizeof(tofu_world_def));
   if (tofu_status s = validate(*def); s != TOFU_OK) return s;
+  // The spring pass addresses its records (4 doubles per spring) by 32-bit offsets.
+  if (mesh->spring_count() >= (size_t(1) << 30))
+    return fail(TOFU_E_INVALID_ARGUMENT, "the mesh has %zu springs: a world holds fewer than 2^30", mesh->spring_count());
   TOFU_GUARD_BEGIN
   auto w = std::make_unique<tofu_world>();
   w->mesh = mesh;
