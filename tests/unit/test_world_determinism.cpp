@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <random>
+#include <vector>
 
 #include "test_helpers.h"
 
@@ -89,6 +90,21 @@ TEST(Determinism, AnyThreadCountGivesTheSameBits) {
     EXPECT_EQ(run_press(mesh.get(), integrator, 600, 2), one) << "integrator " << int(integrator);
     EXPECT_EQ(run_press(mesh.get(), integrator, 600, 3), one) << "integrator " << int(integrator);
   }
+}
+
+// More threads than springs or nodes: the extra parts have no work.
+TEST(Determinism, MoreThreadsThanWork) {
+  MeshPtr pair = springs_mesh({0, 0.01, 0, 0.012, 0.01, 0}, {0, 1});
+  std::vector<double> positions[2];
+  for (uint32_t threads : {1u, 8u}) {
+    tofu_world_def def = tofu_world_def_default();
+    def.threads = threads;
+    WorldPtr w = make_world(pair.get(), def);
+    ASSERT_EQ(tofu_world_step(w.get(), 200), TOFU_OK) << tofu_last_error();
+    const double* x = tofu_world_positions(w.get());
+    positions[threads == 8].assign(x, x + 6);
+  }
+  EXPECT_EQ(positions[0], positions[1]);
 }
 
 TEST(Determinism, TooManyThreadsAreRefused) {
