@@ -75,6 +75,7 @@ bool isolation_disabled() {
 // below what a damaged size field asks for.
 uint64_t memory_budget(uint64_t image_bytes) { return (uint64_t(1) << 30) + 8 * image_bytes; }
 unsigned cpu_seconds(uint64_t image_bytes) { return 10 + unsigned(image_bytes >> 20); }
+unsigned wall_seconds(uint64_t image_bytes) { return 15 + 2 * unsigned(image_bytes >> 20); }
 
 // The address space mapped now (VmSize): the cap is this plus the budget,
 // so it works under ASan (terabytes of reserved shadow) and in large hosts.
@@ -107,7 +108,9 @@ uint64_t mapped_bytes() {
   const rlim_t cpu = cpu_seconds(image_bytes);
   const rlimit cpul{cpu, cpu + 1};
   setrlimit(RLIMIT_CPU, &cpul);
-  alarm(4 * unsigned(cpu));  // a child stuck without using the CPU
+  // A child stuck without using the CPU (a lock held by another thread of
+  // the host at the fork): killed before a fuzzer's 25 s timeout.
+  alarm(wall_seconds(image_bytes));
 
   Report r{};
   r.magic = kMagic;
@@ -191,7 +194,8 @@ void check_in_child(const std::string& path, uint64_t image_bytes, const std::fu
   std::string why = "it died";
   if (w == pid && WIFSIGNALED(ws)) {
     const int s = WTERMSIG(ws);
-    why = s == SIGXCPU || s == SIGALRM ? "no result within " + std::to_string(cpu_seconds(image_bytes)) + " s"
+    why = s == SIGXCPU   ? "no result within " + std::to_string(cpu_seconds(image_bytes)) + " s of CPU"
+          : s == SIGALRM ? "no result within " + std::to_string(wall_seconds(image_bytes)) + " s"
                                        : "signal " + std::to_string(s);
   } else if (w == pid && WIFEXITED(ws)) {
     why = "exit status " + std::to_string(WEXITSTATUS(ws));

@@ -398,9 +398,11 @@ struct SeriesReader {
   }
 
   // Frame `index` into out (the inner dimensions' values).
-  void read(hsize_t index, void* out, const std::string& file) const {
-    if (index >= length) raise(TOFU_E_PARSE, file + ": /frames/" + name + " is too short");
-    std::vector<hsize_t> start{index}, count{1};
+  void read(hsize_t index, void* out, const std::string& file) const { read(index, 1, out, file); }
+  // Frames [first, first + frames) into out.
+  void read(hsize_t first, hsize_t frames, void* out, const std::string& file) const {
+    if (first >= length || frames > length - first) raise(TOFU_E_PARSE, file + ": /frames/" + name + " is too short");
+    std::vector<hsize_t> start{first}, count{frames};
     for (hsize_t x : inner) start.push_back(0), count.push_back(x);
     Handle fs = tofu::h5::space(H5Dget_space(d.get()));
     if (H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0)
@@ -439,22 +441,30 @@ struct FrameReader {
   }
 };
 
-// In the child: everything a reader can later be asked for, with the same
-// reads (each frame of each series as its own hyperslab).
+// In the child: everything a reader can later be asked for: the mesh, and
+// every frame of every series through the same datasets, chunks and
+// filters as read_frame, in blocks of up to 1 MiB (a row at a time, an
+// hour's recording would take a minute to open).
 void read_everything(tofu_recording_reader& r) {
   open_reader(r);
   const tofu_recording_info& i = r.info;
-  std::vector<double> rest(3 * i.node_count), positions(3 * i.node_count);
+  std::vector<double> rest(3 * i.node_count);
   std::vector<uint32_t> springs(2 * i.spring_count), tets(4 * i.tet_count);
-  std::vector<uint8_t> flags(i.node_count), alive(i.spring_count);
+  std::vector<uint8_t> flags(i.node_count);
   read_mesh_into(r, rest.data(), springs.data(), tets.data(), flags.data());
   const FrameReader frames(r);
-  for (uint64_t k = 0; k < i.frame_count; ++k) {
-    tofu_recording_frame f{};
-    f.struct_size = sizeof f;
-    f.positions = positions.data();
-    f.spring_alive = alive.data();
-    frames.read_frame(r.path, k, &f);
+  const SeriesReader* all[] = {&frames.time,          &frames.tick,  &frames.positions, &frames.alive,
+                               &frames.tool_position, &frames.tool_orientation, &frames.force, &frames.filtered};
+  std::vector<unsigned char> block;
+  for (const SeriesReader* s : all) {
+    size_t row = H5Tget_size(s->mem_type);
+    for (hsize_t x : s->inner) row *= size_t(x);
+    const hsize_t per = std::max<hsize_t>(1, (hsize_t(1) << 20) / std::max<size_t>(row, 1));
+    for (uint64_t k = 0; k < i.frame_count; k += per) {
+      const hsize_t n = std::min<hsize_t>(per, i.frame_count - k);
+      block.resize(size_t(n) * row);
+      if (row > 0) s->read(k, n, block.data(), r.path);
+    }
   }
 }
 
