@@ -79,17 +79,18 @@ def test_ctrl_c_interrupts_a_long_step(cube):
     world.step(1)  # still usable
 
 
-def test_worker_threads_give_the_same_state(cube):
+def test_worker_threads_give_the_same_state():
     """World(threads=2) shares the tick with a worker thread: same bits as one."""
     import numpy as np
 
+    big = libtofu.Mesh.box(size=(0.055, 0.055, 0.055), spacing=0.0034)  # > 2 x 16,384 springs
     stick = libtofu.Tool.round_stick()
     states = []
     for threads in (1, 2):
-        world = libtofu.World(cube, threads=threads)
+        world = libtofu.World(big, threads=threads)
         world.tool = stick
-        for t in range(300):
-            world.set_tool_pose((0.0, 0.021 - 1e-5 * t, 0.0))
+        for t in range(100):
+            world.set_tool_pose((0.0, 0.056 - 1e-5 * t, 0.0))
             world.step(1)
         states.append((world.positions.copy(), world.velocities.copy(), world.spring_alive.copy()))
     for a, b in zip(states[0], states[1]):

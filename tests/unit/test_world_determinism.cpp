@@ -81,14 +81,20 @@ TEST(Determinism, SameSceneGivesBitIdenticalStates) {
 }
 
 // The spring and node passes cut their work into parts that do not depend
-// on the thread count (tofu_world_def.threads): the cube (four blocks of
-// springs) gives the same bits on 1, 2 and 3 threads.
+// on the thread count (tofu_world_def.threads): a 6 cm cube (53,412
+// springs: 27 blocks, enough for three threads) pressed by the stick gives
+// the same bits on 1, 2 and 3 threads.
 TEST(Determinism, AnyThreadCountGivesTheSameBits) {
-  MeshPtr mesh = build_mesh(tofu_mesh_def_default());
+  tofu_mesh_def mdef = tofu_mesh_def_default();
+  mdef.size[0] = mdef.size[1] = mdef.size[2] = 0.06;
+  MeshPtr mesh = build_mesh(mdef);
+  tofu_mesh_info info{};
+  tofu_mesh_get_info(mesh.get(), &info);
+  ASSERT_GE(info.spring_count, 3 * 16384u);
   for (tofu_integrator integrator : {TOFU_INTEGRATOR_EXPONENTIAL, TOFU_INTEGRATOR_SYMPLECTIC_EULER}) {
-    const uint64_t one = run_press(mesh.get(), integrator, 600, 1);
-    EXPECT_EQ(run_press(mesh.get(), integrator, 600, 2), one) << "integrator " << int(integrator);
-    EXPECT_EQ(run_press(mesh.get(), integrator, 600, 3), one) << "integrator " << int(integrator);
+    const uint64_t one = run_press(mesh.get(), integrator, 300, 1);
+    EXPECT_EQ(run_press(mesh.get(), integrator, 300, 2), one) << "integrator " << int(integrator);
+    EXPECT_EQ(run_press(mesh.get(), integrator, 300, 3), one) << "integrator " << int(integrator);
   }
 }
 

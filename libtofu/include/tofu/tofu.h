@@ -208,10 +208,11 @@ typedef struct tofu_world_def {
      and its relative residual (0: 1e-10). */
   uint32_t solver_iterations;
   double solver_tolerance;
-  /* Threads the tick's spring and node passes run on, the caller's among
-     them (0 or 1: the caller's alone; at most 64). Worth it from some
-     50,000 springs (docs/performance.md); the results are the same, bit for
-     bit, for any number. */
+  /* Threads the tick's spring and node passes may run on, the caller's
+     among them (0 or 1: the caller's alone; at most 64). A world uses at
+     most one thread per 16,384 springs (fewer would cost more than they
+     save; docs/performance.md). The results are the same, bit for bit, for
+     any number. */
   uint32_t threads;
 } tofu_world_def;
 

@@ -14,6 +14,9 @@ namespace tofu {
 
 // tofu_world_def.threads at most.
 constexpr unsigned kMaxThreads = 64;
+// A world runs on at most one thread per this many springs: below that the
+// waking and waiting cost more than the share of the work saves.
+constexpr size_t kSpringsPerThread = 16384;
 
 class WorkerPool {
  public:

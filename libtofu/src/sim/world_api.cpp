@@ -104,7 +104,10 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   w->damping.resize(n);
   w->hold.assign(n, tofu::kFree);
   tofu::build_spring_gather(*w);
-  if (def->threads > 1) w->pool = std::make_unique<tofu::WorkerPool>(def->threads);
+  // A thread pays for itself only with enough springs to share: at most
+  // one per kSpringsPerThread (documented with tofu_world_def.threads).
+  const size_t threads = std::min<size_t>(def->threads, s / tofu::kSpringsPerThread);
+  if (threads > 1) w->pool = std::make_unique<tofu::WorkerPool>(unsigned(threads));
   compute_masses_and_damping(*w);
   switch (def->integrator) {  // each integrator allocates only its own state
     case TOFU_INTEGRATOR_EXPONENTIAL: tofu::compute_exponential_constants(*w); break;
