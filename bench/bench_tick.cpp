@@ -177,6 +177,17 @@ std::string feature_name(uint32_t f) {
   return b;
 }
 
+// The machine itself: a plain arithmetic loop on 1 and on 2 threads at
+// once. On dedicated cores the two take the same wall time; what they take
+// more says how much a second thread of libtofu can give at best.
+void machine_spin(benchmark::State& state) {
+  double x = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < 1000000; ++i) x += double(i) * 1e-9;
+    benchmark::DoNotOptimize(x);
+  }
+}
+
 void register_all() {
   using benchmark::RegisterBenchmark;
   // The cube press: all on, all off, ten substeps, haptic features.
@@ -188,6 +199,7 @@ void register_all() {
     if (p.substeps > 1) name += "/substeps:" + std::to_string(p.substeps);
     RegisterBenchmark(name.c_str(), press, p.features, p.substeps)->Unit(benchmark::kMicrosecond)->MinTime(0.3);
   }
+  RegisterBenchmark("machine/spin", machine_spin)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
   for (int which = 0; which < 4; ++which) {
     const std::string m = g_meshes[which].name;
     const double min_time = which == 3 ? 1.0 : 0.3;

@@ -331,8 +331,15 @@ def build_report(bench, context, capacity, memory, meta, capacity2=()):
         lines.append("")
         lines.append(table(["mesh", "springs", "1 thread", "2 threads", "speed-up"], rows))
         lines.append("")
+        spin1, spin2 = get("machine/spin/real_time/threads:1"), get("machine/spin/real_time/threads:2")
+        machine = ""
+        if spin1 and spin2:
+            # Google Benchmark divides the wall time by the iterations of all threads.
+            machine = (f" The machine itself: a plain arithmetic loop run on two threads at once gets through "
+                       f"{fmt_ratio(spin1['real_ns'] / spin2['real_ns'])} the work of one thread in the same wall "
+                       f"time (`machine/spin`; 2x on two free cores): that bounds what a second thread can give here.")
         lines.append("Wall-clock times: on a machine whose two cores are shared with other jobs they are only "
-                     "indicative. The results are the same, bit for bit, for any thread count.")
+                     "indicative. The results are the same, bit for bit, for any thread count." + machine)
         lines.append("")
 
     # --- capacity sweep
