@@ -11,6 +11,19 @@ inline void pause() {
   _mm_pause();
 #endif
 }
+
+// Spins until done() or kSpinTime has passed; true if done() came true.
+template <class Done>
+bool spin_until(Done done, std::chrono::microseconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (done()) return true;
+      pause();
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return done();
+  }
+}
 }  // namespace
 
 WorkerPool::WorkerPool(unsigned threads) {
@@ -38,10 +51,7 @@ void WorkerPool::run(Job job, void* context) {
   }
   wake_.notify_all();
   job(context, 0, parts);
-  for (int spin = 0; spin < kSpins; ++spin) {
-    if (pending_.load(std::memory_order_acquire) == 0) return;
-    pause();
-  }
+  if (spin_until([this] { return pending_.load(std::memory_order_acquire) == 0; }, kSpinTime)) return;
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
 }
@@ -49,12 +59,7 @@ void WorkerPool::run(Job job, void* context) {
 void WorkerPool::work(unsigned part) {
   uint64_t seen = 0;
   for (;;) {
-    int spin = 0;
-    while (generation_.load(std::memory_order_acquire) == seen && spin < kSpins) {
-      pause();
-      ++spin;
-    }
-    if (generation_.load(std::memory_order_acquire) == seen) {
+    if (!spin_until([&] { return generation_.load(std::memory_order_acquire) != seen; }, kSpinTime)) {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
     }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -39,10 +40,12 @@ class WorkerPool {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  // Pause instructions a thread spins for before it sleeps (some tens of
-  // microseconds): the passes of one tick follow each other faster than a
-  // sleeping thread wakes, while between ticks the core is given back.
-  static constexpr int kSpins = 1000;
+  // How long a thread spins for the next job (or the end of one) before it
+  // sleeps: waking a sleeping thread takes tens to hundreds of microseconds
+  // on a VM, more than a pass of a mid-size mesh; spinning through the
+  // tick's serial part keeps the worker ready for the next pass. Between
+  // ticks of a 1 kHz loop it then sleeps, giving the core back.
+  static constexpr std::chrono::microseconds kSpinTime{500};
   std::atomic<uint64_t> generation_{0};
   std::atomic<unsigned> pending_{0};
   std::atomic<bool> stop_{false};
