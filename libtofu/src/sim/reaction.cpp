@@ -1,17 +1,24 @@
 // Step 5: eq 6, F = sum of the spring forces on the nodes held by the tool:
 // the force the object exerts on the tool (a stick pressed down feels +Y);
 // eq 7, F_b = mean of the last force_filter_window values of F.
-#include "sim/world.h"
+#include "sim/spring_pass.h"
 
 namespace tofu {
 
-void update_reaction_force(tofu_world& w) {
+void update_reaction_force(tofu_world& w, bool spring_forces_current) {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   size_t touching = 0;
   for (const Contact& c : w.contacts) {
     if (c.body != kTool || c.hold == kFree) continue;
-    // The springs push the held node against the tool with f_i.
-    total += spring_force_at(w, c.node);
+    // The springs push the held node against the tool with f_i: from the
+    // stored forces when the closing pass just computed them, else afresh.
+    if (spring_forces_current) {
+      double f[3];
+      node_spring_force(w, c.node, f);
+      total += Eigen::Vector3d(f[0], f[1], f[2]);
+    } else {
+      total += spring_force_at(w, c.node);
+    }
     ++touching;
   }
   tofu_step_report& r = w.report;

@@ -47,14 +47,12 @@ void patch_spring_forces(tofu_world& w);
 // compute eq 5 afresh instead: tests/check_simd.cmake checks both agree.
 bool carry_spring_forces();
 
-// m_i g + the sum of eq 5 at node i, from w.spring_force. The sums run in
-// four independent chains (so the vector loop need not wait for each add):
-// plus springs at even and odd row places, minus likewise, the overflow
-// into the even chains; f = (m g + (P0 + P1)) - (M0 + M1). The vector
-// loop (integrate_exponential.cpp) adds in exactly this order.
-inline void node_force(const tofu_world& w, size_t i, double f[3]) {
-  const double m = w.masses[i];
-  const double* g = w.def.gravity;
+// The sums of eq 5 at node i from w.spring_force, in four independent
+// chains (so the vector loop need not wait for each add): plus springs at
+// even and odd row places, minus likewise, the overflow into the even
+// chains; plus = P0 + P1, minus = M0 + M1. The vector loop
+// (integrate_exponential.cpp) adds in exactly this order.
+inline void node_spring_sums(const tofu_world& w, size_t i, double plus[3], double minus[3]) {
   const double* sf = w.spring_force.data();
   const SpringGather& gt = w.gather;
   const uint32_t* row = gt.rows.data() + i * (gt.plus_width + gt.minus_width);
@@ -69,7 +67,23 @@ inline void node_force(const tofu_world& w, size_t i, double f[3]) {
   for (uint32_t j = o0; j < split; ++j) add(p[0], over[j]);
   for (uint32_t j = 0; j < gt.minus_width; ++j) add(q[j & 1], row[gt.plus_width + j]);
   for (uint32_t j = split; j < o1; ++j) add(q[0], over[j]);
-  for (int d = 0; d < 3; ++d) f[d] = (m * g[d] + (p[0][d] + p[1][d])) - (q[0][d] + q[1][d]);
+  for (int d = 0; d < 3; ++d) plus[d] = p[0][d] + p[1][d], minus[d] = q[0][d] + q[1][d];
+}
+
+// m_i g + the sum of eq 5 at node i: (m g + plus) - minus.
+inline void node_force(const tofu_world& w, size_t i, double f[3]) {
+  const double m = w.masses[i];
+  const double* g = w.def.gravity;
+  double plus[3], minus[3];
+  node_spring_sums(w, i, plus, minus);
+  for (int d = 0; d < 3; ++d) f[d] = (m * g[d] + plus[d]) - minus[d];
+}
+
+// The sum of eq 5 at node i alone: plus - minus.
+inline void node_spring_force(const tofu_world& w, size_t i, double f[3]) {
+  double plus[3], minus[3];
+  node_spring_sums(w, i, plus, minus);
+  for (int d = 0; d < 3; ++d) f[d] = plus[d] - minus[d];
 }
 
 }  // namespace tofu

@@ -178,7 +178,7 @@ tofu_status tick(tofu_world& w) {
   }
 
   tofu_step_report& r = w.report;
-  update_reaction_force(w);
+  update_reaction_force(w, (cutting || energy) && explicit_forces);
   r.ground_contact_count = 0;
   for (const Contact& c : w.contacts) r.ground_contact_count += c.body == kGround && c.hold != kFree;
   r.springs_cut_last_tick = cut;

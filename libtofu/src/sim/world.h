@@ -177,8 +177,9 @@ void create_xpbd_state(tofu_world& w);
 void integrate_xpbd(tofu_world& w);
 // stable_time_step.cpp: the largest stable substep of the world's integrator.
 double stable_substep(const tofu_world& w);
-// reaction.cpp (step 5, eqs 6-7).
-void update_reaction_force(tofu_world& w);
+// reaction.cpp (step 5, eqs 6-7); spring_forces_current: w.spring_force
+// holds eq 5 for the current positions (the tick's closing pass made it).
+void update_reaction_force(tofu_world& w, bool spring_forces_current);
 // energy.cpp: kinetic + potential into the report; elastic < 0 means
 // "sum the springs here", else it was summed by the cutting pass.
 void update_energy(tofu_world& w, double elastic = -1.0);
