@@ -47,7 +47,9 @@ python: deps
 # Sanitizer configurations, each in its own build folder (CI runs tsan):
 #   make tsan   the devices, the real-time runner and the tick's worker
 #               threads under ThreadSanitizer
-#   make asan   the whole C/C++ suite under AddressSanitizer + UBSan
+#   make asan   the whole C/C++ suite under AddressSanitizer + UBSan (but the
+#               outside-consumer build, which has no sanitizer runtime;
+#               leaks inside libOSMesa suppressed: tests/lsan.supp)
 SANITIZER_ARGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOFU_BUILD_BENCH=OFF -DTOFU_BUILD_EXAMPLES=OFF \
   -DTOFU_WITH_SWIG=OFF
 tsan: deps
@@ -64,7 +66,8 @@ asan: deps
 	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" > build-asan.configure.log 2>&1 \
 	  || { cat build-asan.configure.log; exit 1; }
 	@cmake --build build-asan -j$(JOBS) > build-asan.build.log 2>&1 || { tail -40 build-asan.build.log; exit 1; }
-	@cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j$(JOBS) --timeout 900
+	@cd build-asan && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+	  ctest --output-on-failure -j$(JOBS) --timeout 900 -E '^install_consumer$$'
 
 # libFuzzer targets (fuzz/, docs/reliability.md), clang with ASan+UBSan on the
 # library, the plugins and the targets, in build-fuzz/:

@@ -262,21 +262,18 @@ TEST(MeshBuild, TriangleArraysGiveTheBoxsVolume) {
   EXPECT_NEAR(min_y, 0.0, 1e-9);
 }
 
-TEST(MeshBuild, ThePapersCubeBuildsWellUnderASecond) {
-  const auto start = std::chrono::steady_clock::now();
+// How fast meshes build is measured by bench/, not here (a timed test
+// fails on a loaded machine or under a sanitizer): these check that they do.
+TEST(MeshBuild, ThePapersCubeBuilds) {
   Mesh m = build(tofu_mesh_def_default());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(m);
-  EXPECT_LT(seconds, 0.5);
+  EXPECT_GT(info_of(m.get()).spring_count, 6000u);
 }
 
-TEST(MeshBuild, AQuarterMillionSpringBoxBuildsInSeconds) {
-  const auto start = std::chrono::steady_clock::now();
+TEST(MeshBuild, AQuarterMillionSpringBoxBuilds) {
   Mesh m = build(box_def(0.1, 0.1, 0.1));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(m);
   EXPECT_GT(info_of(m.get()).spring_count, 200000u);
-  EXPECT_LT(seconds, 5.0);
 }
 
 TEST(MeshBuild, SameDefGivesTheSameMesh) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/enum_value.h"
 #include "core/error.h"
 
 namespace tofu {
@@ -143,7 +144,7 @@ tofu_status make_tool_shape(const tofu_tool_def* def, std::unique_ptr<ToolShape>
   if (def->struct_size < sizeof(tofu_tool_def))
     return fail(TOFU_E_INVALID_ARGUMENT, "tool def struct_size %u is smaller than %zu: make it with a tofu_tool_* function",
                 def->struct_size, sizeof(tofu_tool_def));
-  switch (def->shape) {
+  switch (enum_value(def->shape)) {
     case TOFU_TOOL_CYLINDER:
       if (!positive_finite(def->radius)) return fail(TOFU_E_INVALID_ARGUMENT, "tool.radius must be > 0, got %g", def->radius);
       if (!positive_finite(def->length)) return fail(TOFU_E_INVALID_ARGUMENT, "tool.length must be > 0, got %g", def->length);
@@ -162,7 +163,7 @@ tofu_status make_tool_shape(const tofu_tool_def* def, std::unique_ptr<ToolShape>
     case TOFU_TOOL_CONVEX_HULL:
       return make_convex_hull_shape(def->points, def->point_count, out);
   }
-  return fail(TOFU_E_INVALID_ARGUMENT, "tool.shape %d is not a tofu_tool_shape", int(def->shape));
+  return fail(TOFU_E_INVALID_ARGUMENT, "tool.shape %d is not a tofu_tool_shape", enum_value(def->shape));
 }
 
 }  // namespace tofu

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/enum_value.h"
 #include "core/error.h"
 #include "sim/visible_surface.h"
 #include "sim/world.h"
@@ -24,8 +25,9 @@ tofu_status validate(const tofu_world_def& d) {
   if (m.friction_dynamic > m.friction_static) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic (%g) must not exceed material.friction_static (%g)", m.friction_dynamic, m.friction_static);
   if (!(finite_positive(d.time_step) && d.time_step <= 1.0)) return fail(TOFU_E_INVALID_ARGUMENT, "time_step must be in (0, 1] s, got %g", d.time_step);
   if (d.substeps < 1 || d.substeps > 100000) return fail(TOFU_E_INVALID_ARGUMENT, "substeps must be in [1, 100000], got %u", d.substeps);
-  if (d.integrator < TOFU_INTEGRATOR_EXPONENTIAL || d.integrator > TOFU_INTEGRATOR_XPBD)
-    return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not a tofu_integrator", int(d.integrator));
+  if (const int integrator = tofu::enum_value(d.integrator);
+      integrator < TOFU_INTEGRATOR_EXPONENTIAL || integrator > TOFU_INTEGRATOR_XPBD)
+    return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not a tofu_integrator", integrator);
   if (d.solver_iterations > 1000000) return fail(TOFU_E_INVALID_ARGUMENT, "solver_iterations must be <= 1000000 (0: the integrator's default), got %u", d.solver_iterations);
   if (!(std::isfinite(d.solver_tolerance) && d.solver_tolerance >= 0 && d.solver_tolerance < 1))
     return fail(TOFU_E_INVALID_ARGUMENT, "solver_tolerance must be in [0, 1) (0: the default 1e-10), got %g", d.solver_tolerance);
