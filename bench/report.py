@@ -16,6 +16,8 @@ import math
 import re
 import sys
 
+from doc_section import replace_generated
+
 PAPER_HZ = 350.0
 MESHES = ["cube", "box10k", "box100k", "box1M"]
 TARGETS = {
@@ -517,15 +519,7 @@ def main():
     if a.svg:
         svg_plot(bench, capacity, a.svg)
     if a.doc:
-        with open(a.doc) as f:
-            doc = f.read()
-        begin, end = "<!-- BEGIN GENERATED -->", "<!-- END GENERATED -->"
-        i, j = doc.find(begin), doc.find(end)
-        if i < 0 or j < i:
-            sys.exit(f"{a.doc}: no {begin} ... {end} section to replace")
-        doc = doc[: i + len(begin)] + "\n" + text + "\n" + doc[j:]
-        with open(a.doc, "w") as f:
-            f.write(doc)
+        replace_generated(a.doc, text)
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 // (positions, velocities, alive springs, report and tool pose compared bit
 // for bit with a world that never saw a load); a successful one must give
 // a world that ticks to finite state or refuses the tick.
+#include "../tests/support/world_snapshot.h"
 #include <cstring>
 #include <vector>
 
@@ -14,30 +15,7 @@ namespace {
 
 const tofu_mesh* g_mesh = nullptr;
 
-std::vector<unsigned char> snapshot(const tofu_world* w) {
-  std::vector<unsigned char> b;
-  const auto add = [&b](const void* p, size_t n) {
-    const unsigned char* c = static_cast<const unsigned char*>(p);
-    b.insert(b.end(), c, c + n);
-  };
-  const size_t n = tofu_world_node_count(w);
-  tofu_mesh_info info{};
-  info.struct_size = sizeof info;
-  tofu_mesh_get_info(tofu_world_mesh(w), &info);
-  add(tofu_world_positions(w), 3 * n * sizeof(double));
-  add(tofu_world_velocities(w), 3 * n * sizeof(double));
-  add(tofu_world_spring_alive(w), info.spring_count);
-  tofu_step_report r;
-  std::memset(&r, 0, sizeof r);
-  r.struct_size = sizeof r;
-  tofu_world_get_report(w, &r);
-  add(&r, sizeof r);
-  double p[3], q[4];
-  tofu_world_get_tool_pose(w, p, q);
-  add(p, sizeof p);
-  add(q, sizeof q);
-  return b;
-}
+std::vector<unsigned char> snapshot(const tofu_world* w) { return tofu_test::world_snapshot(w); }
 
 std::vector<unsigned char> g_pristine;
 

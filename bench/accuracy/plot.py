@@ -15,7 +15,11 @@ import csv
 import io
 import json
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from doc_section import replace_generated  # noqa: E402
 
 INTEGRATORS = ["exponential", "symplectic_euler", "implicit_euler", "xpbd"]
 LABEL = {
@@ -397,15 +401,7 @@ def main():
         if any(r["scene"] == "vibration" for r in runs):
             plot_vibration(runs, f"{a.svg_dir}/accuracy_vibration.svg")
     if a.doc:
-        with open(a.doc) as f:
-            doc = f.read()
-        begin, end = "<!-- BEGIN GENERATED -->", "<!-- END GENERATED -->"
-        i, j = doc.find(begin), doc.find(end)
-        if i < 0 or j < i:
-            sys.exit(f"{a.doc}: no {begin} ... {end} section to replace")
-        doc = doc[: i + len(begin)] + "\n" + text + "\n" + doc[j:]
-        with open(a.doc, "w") as f:
-            f.write(doc)
+        replace_generated(a.doc, text)
 
 
 if __name__ == "__main__":

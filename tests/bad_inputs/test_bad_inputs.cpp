@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "tofu/tofu.h"
+#include "../support/world_snapshot.h"
 #include "tofu/tofu_device.h"
 #include "tofu/tofu_io.h"
 #include "tofu/tofu_scene.h"
@@ -127,30 +128,7 @@ tofu_world* small_world(const tofu_mesh* m) {
   }
 }
 
-std::vector<unsigned char> snapshot(const tofu_world* w) {
-  std::vector<unsigned char> b;
-  const auto add = [&b](const void* p, size_t n) {
-    const unsigned char* c = static_cast<const unsigned char*>(p);
-    b.insert(b.end(), c, c + n);
-  };
-  const size_t n = tofu_world_node_count(w);
-  tofu_mesh_info info{};
-  info.struct_size = sizeof info;
-  tofu_mesh_get_info(tofu_world_mesh(w), &info);
-  add(tofu_world_positions(w), 3 * n * sizeof(double));
-  add(tofu_world_velocities(w), 3 * n * sizeof(double));
-  add(tofu_world_spring_alive(w), info.spring_count);
-  tofu_step_report r;
-  std::memset(&r, 0, sizeof r);
-  r.struct_size = sizeof r;
-  tofu_world_get_report(w, &r);
-  add(&r, sizeof r);
-  double p[3], q[4];
-  tofu_world_get_tool_pose(w, p, q);
-  add(p, sizeof p);
-  add(q, sizeof q);
-  return b;
-}
+std::vector<unsigned char> snapshot(const tofu_world* w) { return tofu_test::world_snapshot(w); }
 
 bool finite(const double* v, size_t n) {
   for (size_t i = 0; i < n; ++i)

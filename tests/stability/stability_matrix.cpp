@@ -34,20 +34,12 @@
 #include <vector>
 
 #include "tofu/tofu.h"
+#include "../support/integrators.h"
 
 namespace {
 
-const tofu_integrator kAll[] = {TOFU_INTEGRATOR_EXPONENTIAL, TOFU_INTEGRATOR_SYMPLECTIC_EULER,
-                                TOFU_INTEGRATOR_IMPLICIT_EULER, TOFU_INTEGRATOR_XPBD};
-const char* name(tofu_integrator i) {
-  switch (i) {
-    case TOFU_INTEGRATOR_EXPONENTIAL: return "exponential";
-    case TOFU_INTEGRATOR_SYMPLECTIC_EULER: return "symplectic Euler";
-    case TOFU_INTEGRATOR_IMPLICIT_EULER: return "implicit Euler";
-    case TOFU_INTEGRATOR_XPBD: return "XPBD";
-  }
-  return "?";
-}
+const auto& kAll = tofu_test::kAllIntegrators;
+const char* name(tofu_integrator i) { return tofu_test::integrator_name(i); }
 
 constexpr double kMaxDistance = 100;  // m from the origin
 

@@ -5,21 +5,13 @@
 #include <cmath>
 #include <string>
 
+#include "../support/integrators.h"
 #include "test_helpers.h"
 
 namespace {
 
-const tofu_integrator kAll[] = {TOFU_INTEGRATOR_EXPONENTIAL, TOFU_INTEGRATOR_SYMPLECTIC_EULER,
-                                TOFU_INTEGRATOR_IMPLICIT_EULER, TOFU_INTEGRATOR_XPBD};
-const char* name(tofu_integrator i) {
-  switch (i) {
-    case TOFU_INTEGRATOR_EXPONENTIAL: return "exponential";
-    case TOFU_INTEGRATOR_SYMPLECTIC_EULER: return "symplectic Euler";
-    case TOFU_INTEGRATOR_IMPLICIT_EULER: return "implicit Euler";
-    case TOFU_INTEGRATOR_XPBD: return "XPBD";
-  }
-  return "?";
-}
+const auto& kAll = tofu_test::kAllIntegrators;
+const char* name(tofu_integrator i) { return tofu_test::integrator_name(i); }
 
 MeshPtr single_tet() {
   const double s = 0.0034;
