@@ -39,9 +39,11 @@ target_compile_definitions(tofu PRIVATE TOFU_BUILDING_LIBRARY)
 # and the scalar loops differently, and the SIMD and scalar paths must agree.
 target_compile_options(tofu PRIVATE -fno-math-errno -ffp-contract=off)
 # The vector loops (the spring pass, the solid's elements) have units of their own, the only ones built
-# with -mavx2; the library calls it when the CPU has AVX2 (sim/simd.h).
+# with -mavx2 (-mavx512f); the library calls them when the CPU has AVX2 (AVX-512F) (sim/simd.h).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(src/sim/spring_pass_avx2.cpp src/sim/solid_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  # GCC 12 warns inside its own _mm512_insertf64x4 (the undefined upper half it starts from).
+  set_source_files_properties(src/sim/solid_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-Wno-maybe-uninitialized")
 endif()
 target_include_directories(tofu
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -10,6 +10,11 @@ bool use_avx2() {
   return use;
 }
 
+bool use_avx512() {
+  static const bool use = use_avx2() && __builtin_cpu_supports("avx512f") && !std::getenv("TOFU_NO_AVX512");
+  return use;
+}
+
 #endif
 
 }  // namespace tofu

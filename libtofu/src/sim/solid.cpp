@@ -22,36 +22,40 @@ inline bool intact(const tofu_mesh& mesh, const uint8_t* alive, size_t t) {
 void solid_pass_scalar(SolidPass& p, size_t first, size_t last) {
   const TetLaw<double> law{p.mu, p.lambda, p.eta};
   for (size_t t = first; t < last; ++t) {
-    if (!tet_intact(p.tet_springs, p.alive, t)) continue;
+    if (!p.intact[t]) continue;
     const uint32_t* n = p.tets + 4 * t;
-    double x[4][3], v[4][3], B[9], f[4][3];
+    double x[4][3], v[4][3], R[kRestEntries], f[4][3];
     for (int c = 0; c < 4; ++c)
       for (int i = 0; i < 3; ++i) {
         x[c][i] = p.x[3 * size_t(n[c]) + i];
         v[c][i] = p.viscous ? p.v[3 * size_t(n[c]) + i] : 0.0;
       }
-    const double* b = p.rest_inverse + 36 * (t / 4) + t % 4;
-    for (int k = 0; k < 9; ++k) B[k] = b[4 * k];
-    p.energy += tet_law(x, v, B, p.rest_volume[t], law, p.elastic, p.viscous, f);
+    const double* r = p.rest_shape + 4 * kRestEntries * (t / 4) + t % 4;
+    for (int k = 0; k < kRestEntries; ++k) R[k] = r[4 * k];
+    p.energy += tet_law(x, v, R, p.rest_volume[t], law, p.elastic, p.energy_wanted, p.viscous, f);
     for (int c = 0; c < 4; ++c)
       for (int i = 0; i < 3; ++i) p.out[3 * size_t(n[c]) + i] += f[c][i];
   }
 }
 
 // The element forces of the intact tets at positions x (and velocities v,
-// may be null) summed per node into out (3n); returns the elastic energy.
-double accumulate(const tofu_world& w, const double* x, const double* v, bool elastic, double* out) {
+// may be null) summed per node into out (3n); returns the elastic energy
+// with `energy` (else 0).
+double accumulate(const tofu_world& w, const double* x, const double* v, bool elastic, bool energy, double* out,
+                  bool intact_current = false) {
   const tofu_mesh& mesh = *w.mesh;
   const SolidState& s = *w.solid;
+  if (!intact_current)
+    for (size_t t = 0; t < mesh.tet_count(); ++t) s.intact[t] = intact(mesh, w.spring_alive.data(), t);
   std::fill(out, out + 3 * mesh.node_count(), 0.0);
-  SolidPass p{mesh.tets.data(), mesh.tet_springs.data(), w.spring_alive.data(), s.rest_inverse.data(),
-              s.rest_volume.data(), x, v, out, s.law.mu, s.law.lambda, s.law.eta, elastic,
+  SolidPass p{mesh.tets.data(), s.intact.data(), s.rest_shape.data(),
+              s.rest_volume.data(), x, v, out, s.law.mu, s.law.lambda, s.law.eta, elastic, elastic && energy,
               v != nullptr && s.law.eta > 0};
   const size_t tets = mesh.tet_count();
+  size_t done = 0;
 #if defined(TOFU_HAVE_AVX2_KERNEL)
-  const size_t done = use_avx2() ? solid_pass_avx2(p, 0, tets) : 0;
-#else
-  const size_t done = 0;
+  if (use_avx512()) done = solid_pass_avx512(p, done, tets);
+  if (use_avx2()) done = solid_pass_avx2(p, done, tets);
 #endif
   solid_pass_scalar(p, done, tets);
   if (!elastic) return p.energy;
@@ -66,7 +70,7 @@ double accumulate(const tofu_world& w, const double* x, const double* v, bool el
     const double scale = len > 0 ? k * stretch / len : 0.0;
     out[a] += scale * dx, out[a + 1] += scale * dy, out[a + 2] += scale * dz;
     out[b] -= scale * dx, out[b + 1] -= scale * dy, out[b + 2] -= scale * dz;
-    p.energy += 0.5 * k * stretch * stretch;
+    if (energy) p.energy += 0.5 * k * stretch * stretch;
   }
   return p.energy;
 }
@@ -91,10 +95,10 @@ SolidLaw solid_law(const tofu_material& m) {
 
 size_t SolidState::memory_bytes() const {
   return sizeof(SolidState) +
-         (rest_inverse.capacity() + rest_volume.capacity() + force.capacity() + stretch_limit2.capacity() +
+         (rest_shape.capacity() + rest_volume.capacity() + force.capacity() + stretch_limit2.capacity() +
           crush_limit2.capacity()) * sizeof(double) +
          (spring_tet_offset.capacity() + spring_tets.capacity() + residual.capacity()) * sizeof(uint32_t) +
-         is_residual.capacity();
+         is_residual.capacity() + intact.capacity();
 }
 
 void create_solid(tofu_world& w) {
@@ -102,7 +106,7 @@ void create_solid(tofu_world& w) {
   auto s = std::make_unique<SolidState>();
   s->law = solid_law(w.def.material);
   const size_t tets = mesh.tet_count();
-  s->rest_inverse.assign(36 * ((tets + 3) / 4), 0.0);
+  s->rest_shape.assign(4 * kRestEntries * ((tets + 3) / 4), 0.0);
   s->rest_volume.resize(tets);
   const double* x = mesh.rest_positions.data();
   for (size_t t = 0; t < tets; ++t) {
@@ -111,11 +115,13 @@ void create_solid(tofu_world& w) {
     for (int k = 0; k < 3; ++k)
       for (int i = 0; i < 3; ++i) dm(i, k) = x[3 * size_t(n[k + 1]) + i] - x[3 * size_t(n[0]) + i];
     const Eigen::Matrix3d b = dm.inverse();
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) s->rest_inverse[36 * (t / 4) + 4 * (3 * r + c) + t % 4] = b(r, c);
+    const Eigen::Matrix3d m = b * b.transpose();
+    const double entries[kRestEntries] = {m(0, 0), m(0, 1), m(0, 2), m(1, 1), m(1, 2), m(2, 2), 1.0 / dm.determinant()};
+    for (int k = 0; k < kRestEntries; ++k) s->rest_shape[4 * kRestEntries * (t / 4) + 4 * k + t % 4] = entries[k];
     s->rest_volume[t] = dm.determinant() / 6.0;
   }
   s->force.assign(3 * mesh.node_count(), 0.0);
+  s->intact.assign(8 * ((tets + 7) / 8), 0);
   // The tets of each spring (CSR), for the residual springs.
   const size_t springs = mesh.spring_count();
   s->spring_tet_offset.assign(springs + 1, 0);
@@ -152,8 +158,12 @@ void create_solid(tofu_world& w) {
 
 void compute_solid_forces(tofu_world& w, bool energy) {
   SolidState& s = *w.solid;
-  const double e = accumulate(w, w.positions.data(), w.velocities.data(), true, s.force.data());
+  const double e = accumulate(w, w.positions.data(), w.velocities.data(), true, energy, s.force.data());
   if (energy) s.elastic_energy = e;
+}
+
+void compute_solid_substep_forces(tofu_world& w) {
+  accumulate(w, w.positions.data(), w.velocities.data(), true, false, w.solid->force.data(), true);
 }
 
 void integrate_solid(tofu_world& w) {
@@ -296,13 +306,13 @@ double solid_stable_substep(const tofu_world& w) {
     for (double value : u) largest = std::max(largest, std::abs(value));
     const double eps = 1e-6 * mean_rest / std::max(largest, 1e-300);
     for (size_t k = 0; k < n3; ++k) plus[k] = w.positions[k] + eps * u[k], minus[k] = w.positions[k] - eps * u[k];
-    accumulate(w, plus.data(), nullptr, true, fp.data());
-    accumulate(w, minus.data(), nullptr, true, fm.data());
+    accumulate(w, plus.data(), nullptr, true, false, fp.data());
+    accumulate(w, minus.data(), nullptr, true, false, fm.data());
     for (size_t k = 0; k < n3; ++k) out[k] = -(fp[k] - fm[k]) / (2 * eps);
   });
   // C u: the viscous force is linear in the velocities.
   const double rate = w.solid->law.eta > 0 ? largest_eigenvalue(w, [&](const std::vector<double>& u, std::vector<double>& out) {
-    accumulate(w, w.positions.data(), u.data(), false, fp.data());
+    accumulate(w, w.positions.data(), u.data(), false, false, fp.data());
     for (size_t k = 0; k < n3; ++k) out[k] = -fp[k];
   }) : 0.0;
   if (!(omega2 > 0) && !(rate > 0)) return std::numeric_limits<double>::infinity();

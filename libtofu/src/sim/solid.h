@@ -51,30 +51,36 @@ SolidLaw solid_law(const tofu_material& m);
 // writes (solid.cpp, and its vector loop in solid_avx2.cpp).
 struct SolidPass {
   const uint32_t* tets;         // 4 per tet
-  const uint32_t* tet_springs;  // 6 per tet
-  const uint8_t* alive;         // per spring
-  const double* rest_inverse;   // SolidState::rest_inverse
+  const uint8_t* intact;        // per tet (SolidState::intact)
+  const double* rest_shape;     // SolidState::rest_shape
   const double* rest_volume;
   const double* x;              // positions, 3 per node
   const double* v;              // velocities (read when viscous)
   double* out;                  // 3 per node, summed into in tet order
   double mu, lambda, eta;
-  bool elastic, viscous;
-  double energy = 0;            // elastic, of the intact tets, summed in tet order
+  bool elastic, energy_wanted, viscous;
+  double energy = 0;            // elastic, of the intact tets, summed in tet order (with energy_wanted)
 };
-// The vector loop over whole blocks of four from `first` (a multiple of
-// 4); returns where the scalar loop takes over.
-size_t solid_pass_avx2(SolidPass& p, size_t first, size_t last);
+// The vector loops over whole packs of four (eight) tets from `first` (a
+// multiple of 4 (8)); each returns where the next narrower loop takes over.
+size_t solid_pass_avx2(SolidPass& p, size_t first, size_t last);    // solid_avx2.cpp
+size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last);  // solid_avx512.cpp
 
 // Per-world state of the solid model; only that model allocates it.
 struct SolidState {
   SolidLaw law;
-  // D_m^-1 of each tet, by blocks of four tets: entry k (row-major) of tet
-  // t at [36 (t / 4) + 4 k + t % 4], so the vector loop loads each entry of
-  // four tets at once. Zero past the last tet.
-  std::vector<double> rest_inverse;
+  // What the element law keeps of each tet's rest shape (kRestEntries of
+  // sim/solid_law.h: M = D_m^-1 D_m^-T and 1 / det D_m), by blocks of four
+  // tets: entry k of tet t at [4 kRestEntries (t / 4) + 4 k + t % 4], so the
+  // vector loops load each entry of four tets at once. Zero past the last
+  // tet.
+  std::vector<double> rest_shape;
   std::vector<double> rest_volume;   // per tet, m^3
-  std::vector<uint8_t> intact;       // per tet: 1 while its six edges are alive
+  // Per tet: 1 while its six edges are alive (tet_intact), padded with 0
+  // to a whole pack of eight. Derived from spring_alive: every element pass
+  // remakes it first but the substeps', which follow a pass within the same
+  // tick (no edge breaks in between), so mutable like the passes' scratch.
+  mutable std::vector<uint8_t> intact;
   std::vector<uint32_t> spring_tet_offset, spring_tets;  // the tets of each spring (CSR)
   // The residual springs: alive edges of no intact tet (derived from
   // spring_alive: refresh_residual_springs remakes the list after a rollback
@@ -99,6 +105,10 @@ void create_solid(tofu_world& w);
 // world's positions and velocities, summed per node into solid.force; with
 // `energy` also the elastic energy.
 void compute_solid_forces(tofu_world& w, bool energy);
+
+// The same within a tick's substeps, where the tets' intact flags of the
+// tick's first pass still hold.
+void compute_solid_substep_forces(tofu_world& w);
 
 // One substep of symplectic Euler on the solid's forces (the free and the
 // sliding nodes): v' = (v + h (f/m + g)) / (1 + h c/m), x' = x + h v'.

@@ -1,8 +1,9 @@
 // The solid model's element law (sim/solid.h), written once over a number
-// type T: double for one tet at a time (solid.cpp), or a pack of four
-// doubles for four tets at a time (solid_avx2.cpp, sim/wide.h). Both do the
-// same IEEE operations in the same order (no fused multiply-add:
-// -ffp-contract=off), so they give the same bits by construction.
+// type T: double for one tet at a time (solid.cpp), or a pack of four or
+// eight doubles for as many tets at once (sim/solid_pass_wide.h, sim/wide.h).
+// Every instance does the same IEEE operations in the same order (no fused
+// multiply-add: -ffp-contract=off), so they give the same bits by
+// construction.
 //
 // Internal linkage: no instance compiled for one instruction set can stand
 // in for another's at link time.
@@ -16,65 +17,87 @@ struct TetLaw {
   T mu, lambda, eta;
 };
 
+// What the law keeps of a tet's rest shape D_m (columns: its edges from
+// node 0): M = B B^T with B = D_m^-1 (symmetric: M00 M01 M02 M11 M12 M22),
+// then det B = 1 / det D_m.
+constexpr int kRestEntries = 7;
+
 // The forces f[c][i] of one tet (or pack) on its nodes c = 0..3 from their
-// positions x[c][i] and velocities v[c][i] (viscous: use v), B = D_m^-1
-// row-major (B[3k + j]) and the rest volume V; returns the elastic energy.
-//   F = D_s B,  P = mu F + (lambda (J - 1) - mu) cof F            (elastic)
-//   P += F S,   S = eta (F^T dF + dF^T F), dF = D_v B            (viscous)
-//   f_{j+1} = column j of -V P B^T,  f_0 = -(f_1 + f_2 + f_3)
+// positions x[c][i] and velocities v[c][i] (viscous: use v), its rest
+// entries R and rest volume V; returns the elastic energy (with
+// `energy_wanted`; else zero: the substeps need only the forces).
+//
+// With F = D_s B, the first Piola stress of the law (solid.h),
+//   P = mu F + p cof F + F S,  p = lambda (J - 1) - mu,
+//   S = eta B^T G B,  G = D_s^T D_v + D_v^T D_s   (2 eta times the Green strain rate),
+// gives the nodal forces H = -V P B^T (column j: node j + 1; node 0 the
+// negative sum), which reduce without forming F, since
+// cof F B^T = det B cof D_s and V det B = 1/6:
+//   H = -V D_s (mu M + eta M G M) - p/6 cof D_s.
+// (About a fifth fewer operations than through F and P, and three fewer
+// numbers a tet to load.)
 template <class T>
-T tet_law(const T x[4][3], const T v[4][3], const T B[9], T V, const TetLaw<T>& law, bool elastic,
-          bool viscous, T f[4][3]) {
-  T d[3][3];  // d[k][i]: edge k (node k+1 - node 0), component i
+T tet_law(const T x[4][3], const T v[4][3], const T R[kRestEntries], T V, const TetLaw<T>& law, bool elastic,
+          bool energy_wanted, bool viscous, T f[4][3]) {
+  const T zero = T(0.0), one = T(1.0), half = T(0.5), three = T(3.0), sixth = T(1.0 / 6.0);
+  T d[3][3];  // d[k][i]: edge k (node k+1 - node 0), component i: column k of D_s
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 3; ++i) d[k][i] = x[k + 1][i] - x[0][i];
-  T F[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) F[i][j] = (d[0][i] * B[j] + d[1][i] * B[3 + j]) + d[2][i] * B[6 + j];
-  const T zero = T(0.0), one = T(1.0), half = T(0.5), three = T(3.0);
-  T P[3][3];
-  T energy = zero;
+  // M in full, from its six entries.
+  const T M[3][3] = {{R[0], R[1], R[2]}, {R[1], R[3], R[4]}, {R[2], R[4], R[5]}};
+  T K[3][3];  // mu M + eta M G M (symmetric)
+  T C[3][3];  // C[j]: column j of cof D_s, the cross product of the other two edges
+  T p6 = zero, energy = zero;
   if (elastic) {
-    T C[3][3];  // cof F: column j is the cross product of the other two, in cyclic order
     for (int j = 0; j < 3; ++j) {
       const int a = (j + 1) % 3, b = (j + 2) % 3;
-      C[0][j] = F[1][a] * F[2][b] - F[2][a] * F[1][b];
-      C[1][j] = F[2][a] * F[0][b] - F[0][a] * F[2][b];
-      C[2][j] = F[0][a] * F[1][b] - F[1][a] * F[0][b];
+      C[j][0] = d[a][1] * d[b][2] - d[a][2] * d[b][1];
+      C[j][1] = d[a][2] * d[b][0] - d[a][0] * d[b][2];
+      C[j][2] = d[a][0] * d[b][1] - d[a][1] * d[b][0];
     }
-    const T J = (F[0][0] * C[0][0] + F[1][0] * C[1][0]) + F[2][0] * C[2][0];
-    T ic = zero;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) ic = ic + F[i][j] * F[i][j];
+    const T J = ((d[0][0] * C[0][0] + d[0][1] * C[0][1]) + d[0][2] * C[0][2]) * R[6];
     const T stretch = J - one;
-    const T pressure = law.lambda * stretch - law.mu;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) P[i][j] = law.mu * F[i][j] + pressure * C[i][j];
-    energy = V * ((half * law.mu * (ic - three) - law.mu * stretch) + half * law.lambda * stretch * stretch);
+    p6 = (law.lambda * stretch - law.mu) * sixth;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) K[a][b] = law.mu * M[a][b];
+    if (energy_wanted) {
+      // I_C = tr(F^T F) = tr(D_s^T D_s M)
+      T ic = zero;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) ic = ic + ((d[a][0] * d[b][0] + d[a][1] * d[b][1]) + d[a][2] * d[b][2]) * M[a][b];
+      energy = V * ((half * law.mu * (ic - three) - law.mu * stretch) + half * law.lambda * stretch * stretch);
+    }
   } else {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) P[i][j] = zero;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) K[a][b] = zero;
   }
   if (viscous) {
-    T e[3][3];  // velocity differences
+    T e[3][3];  // velocity differences: columns of D_v
     for (int k = 0; k < 3; ++k)
       for (int i = 0; i < 3; ++i) e[k][i] = v[k + 1][i] - v[0][i];
-    T Fd[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) Fd[i][j] = (e[0][i] * B[j] + e[1][i] * B[3 + j]) + e[2][i] * B[6 + j];
-    T A[3][3];  // F^T dF
+    T G[3][3];  // symmetric
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) A[a][b] = (F[0][a] * Fd[0][b] + F[1][a] * Fd[1][b]) + F[2][a] * Fd[2][b];
-    T S[3][3];
+      for (int b = a; b < 3; ++b) {
+        const T de = (d[a][0] * e[b][0] + d[a][1] * e[b][1]) + d[a][2] * e[b][2];
+        const T ed = (e[a][0] * d[b][0] + e[a][1] * d[b][1]) + e[a][2] * d[b][2];
+        G[a][b] = G[b][a] = de + ed;
+      }
+    T MG[3][3];
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) S[a][b] = law.eta * (A[a][b] + A[b][a]);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) P[i][j] = P[i][j] + ((F[i][0] * S[0][j] + F[i][1] * S[1][j]) + F[i][2] * S[2][j]);
+      for (int b = 0; b < 3; ++b) MG[a][b] = (M[a][0] * G[0][b] + M[a][1] * G[1][b]) + M[a][2] * G[2][b];
+    for (int a = 0; a < 3; ++a)
+      for (int b = a; b < 3; ++b) {
+        const T q = law.eta * ((MG[a][0] * M[0][b] + MG[a][1] * M[1][b]) + MG[a][2] * M[2][b]);
+        K[a][b] = K[a][b] + q;
+        if (b != a) K[b][a] = K[a][b];
+      }
   }
   const T minus_v = zero - V;
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j)
-      f[j + 1][i] = minus_v * ((P[i][0] * B[3 * j] + P[i][1] * B[3 * j + 1]) + P[i][2] * B[3 * j + 2]);
+    for (int j = 0; j < 3; ++j) {
+      const T y = (d[0][i] * K[0][j] + d[1][i] * K[1][j]) + d[2][i] * K[2][j];  // (D_s K)[i][j]
+      f[j + 1][i] = elastic ? minus_v * y - p6 * C[j][i] : minus_v * y;
+    }
     f[0][i] = zero - ((f[1][i] + f[2][i]) + f[3][i]);
   }
   return energy;

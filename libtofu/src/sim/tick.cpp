@@ -52,7 +52,7 @@ void spring_forces_for_substep(tofu_world& w) {
 // Step 3 once, with h = tau / substeps, by the world's integrator.
 tofu_status integrate_substep(tofu_world& w) {
   if (w.solid) {  // the solid model: its elements' forces, then symplectic Euler
-    compute_solid_forces(w, false);
+    compute_solid_substep_forces(w);
     integrate_solid(w);
     return TOFU_OK;
   }

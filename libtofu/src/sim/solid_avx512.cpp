@@ -1,0 +1,18 @@
+// The solid model's element pass eight tets at a time, for CPUs with
+// AVX-512F (sim/solid_pass_wide.h). This unit alone is compiled with
+// -mavx512f (libtofu/CMakeLists.txt); it runs only when the CPU has it.
+#include "sim/solid.h"
+
+#if defined(__AVX512F__)
+#include "sim/solid_pass_wide.h"
+
+namespace tofu {
+namespace {
+template <>
+Wide8 load_rest_shape<Wide8>(const double* block, int k) { return load_blocked8(block, 4 * kRestEntries, k); }
+}  // namespace
+
+size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last) { return solid_pass_wide<Wide8>(p, first, last); }
+
+}  // namespace tofu
+#endif

@@ -1,0 +1,62 @@
+// The solid model's pass over the tets, W::kLanes tets at a time
+// (sim/solid.h), for the units compiled for one instruction set each
+// (solid_avx2.cpp: Wide4, solid_avx512.cpp: Wide8). It reads and sums in
+// the order of the scalar loop in solid.cpp, and the law is the same
+// template (sim/solid_law.h), so every width gives the same bits.
+#pragma once
+
+#include "sim/solid.h"
+#include "sim/solid_law.h"
+#include "sim/wide.h"
+
+namespace tofu {
+namespace {
+
+// Entry k of the rest-shape table (SolidState::rest_shape) for the tets of
+// the block at `block`.
+template <class W>
+W load_rest_shape(const double* block, int k);
+
+template <class W>
+size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
+  constexpr int L = W::kLanes;
+  const TetLaw<W> law{W(p.mu), W(p.lambda), W(p.eta)};
+  size_t t = first;
+  for (; t + L <= last; t += L) {
+    const uint8_t* intact = p.intact + t;
+    bool any = false;
+    for (int j = 0; j < L; ++j) any |= intact[j] != 0;
+    if (!any) continue;
+    const uint32_t* n = p.tets + 4 * t;  // n[4 j + c]: node c of tet t + j
+    W x[4][3], v[4][3], R[kRestEntries], f[4][3];
+    for (int c = 0; c < 4; ++c) {
+      const double* at[L];
+      for (int j = 0; j < L; ++j) at[j] = p.x + 3 * size_t(n[4 * j + c]);
+      load_points(at, x[c]);
+      if (p.viscous) {
+        for (int j = 0; j < L; ++j) at[j] = p.v + 3 * size_t(n[4 * j + c]);
+        load_points(at, v[c]);
+      } else {
+        v[c][0] = v[c][1] = v[c][2] = W(0.0);
+      }
+    }
+    for (int k = 0; k < kRestEntries; ++k) R[k] = load_rest_shape<W>(p.rest_shape + kRestEntries * t, k);
+    const W energy = tet_law(x, v, R, W::load(p.rest_volume + t), law, p.elastic, p.energy_wanted, p.viscous, f);
+    alignas(64) double e[L], fs[4][3][L];  // fs[c][i][j]
+    energy.store(e);
+    for (int c = 0; c < 4; ++c)
+      for (int i = 0; i < 3; ++i) f[c][i].store(fs[c][i]);
+    for (int j = 0; j < L; ++j) {
+      if (!intact[j]) continue;
+      p.energy += e[j];
+      for (int c = 0; c < 4; ++c) {
+        double* o = p.out + 3 * size_t(n[4 * j + c]);
+        o[0] += fs[c][0][j], o[1] += fs[c][1][j], o[2] += fs[c][2][j];
+      }
+    }
+  }
+  return t;
+}
+
+}  // namespace
+}  // namespace tofu
