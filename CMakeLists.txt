@@ -14,6 +14,13 @@ option(TOFU_WITH_CCD "Convex-hull tools through libccd" ON)
 option(TOFU_WARNINGS_AS_ERRORS "Treat warnings in the project's own code as errors" ON)
 option(TOFU_WITH_SWIG "C# binding through SWIG, tested with Mono (swig, mono-mcs)" ON)
 option(TOFU_BUILD_FUZZ "libFuzzer targets (clang); instruments the whole build with ASan+UBSan (build-fuzz, make fuzz)" OFF)
+option(TOFU_WITH_SCENE "JSON scene files and tofu-run (nlohmann-json)" ON)
+option(TOFU_WITH_HDF5 "HDF5 recordings and checkpoints (libhdf5)" ON)
+option(TOFU_WITH_OSMESA "Off-screen pictures (OSMesa + libpng)" ON)
+# Switches that only tests flip (environment variables read by the library:
+# the scalar loops, a fresh spring pass every tick, a crashing HDF5 check).
+# The Makefile's builds turn them on; an install or a wheel leaves them out.
+option(TOFU_TEST_HOOKS "Test-only switches in the library (docs/architecture.md)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -43,13 +50,11 @@ set(TOFU_HAVE_CCD ${CCD_FOUND})
 add_feature_info(TOFU_WITH_CCD TOFU_HAVE_CCD "convex-hull tools (libccd)")
 
 find_package(nlohmann_json 3 QUIET)
-add_feature_info(TOFU_WITH_JSON nlohmann_json_FOUND "JSON device configs and scene files (nlohmann-json)")
+set_package_properties(nlohmann_json PROPERTIES TYPE RECOMMENDED
+  PURPOSE "JSON device configs, the device plugins and scene files")
 
-# Optional parts above the core (issue 5): scenes, HDF5 recordings, OSMesa pictures.
+# Optional parts above the core: scenes, HDF5 recordings, OSMesa pictures.
 # A part not found is built as stubs that return TOFU_E_UNSUPPORTED.
-option(TOFU_WITH_SCENE "JSON scene files and tofu-run (nlohmann-json)" ON)
-option(TOFU_WITH_HDF5 "HDF5 recordings and checkpoints (libhdf5)" ON)
-option(TOFU_WITH_OSMESA "Off-screen pictures (OSMesa + libpng)" ON)
 set(TOFU_HAVE_SCENE OFF)
 if(TOFU_WITH_SCENE AND nlohmann_json_FOUND)
   set(TOFU_HAVE_SCENE ON)
@@ -72,23 +77,20 @@ if(TOFU_WITH_OSMESA AND PkgConfig_FOUND)
   endif()
 endif()
 add_feature_info(TOFU_WITH_OSMESA TOFU_HAVE_OSMESA "off-screen pictures (OSMesa + libpng)")
+add_feature_info(TOFU_TEST_HOOKS TOFU_TEST_HOOKS "test-only switches in the library")
 
-# The fuzz build (issue 8) instruments everything, the library included.
+# The fuzz build instruments everything, the library included.
 if(TOFU_BUILD_FUZZ)
   include(${PROJECT_SOURCE_DIR}/fuzz/sanitizers.cmake)
 endif()
 add_subdirectory(libtofu)
-if(EXISTS ${PROJECT_SOURCE_DIR}/plugins/CMakeLists.txt)
-  add_subdirectory(plugins)
-endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/bindings/CMakeLists.txt)
-  add_subdirectory(bindings)
-endif()
+add_subdirectory(plugins)
+add_subdirectory(bindings)
 
 if(TOFU_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
-if(TOFU_HAVE_SCENE AND EXISTS ${PROJECT_SOURCE_DIR}/tools/tofu-run/CMakeLists.txt)
+if(TOFU_HAVE_SCENE)
   add_subdirectory(tools/tofu-run)
 endif()
 if(TOFU_BUILD_BENCH)

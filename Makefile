@@ -14,8 +14,10 @@ all: build
 deps:
 	@scripts/install-deps.sh
 
+# The Makefile's builds are test builds: the library's test hooks are on
+# (TOFU_TEST_HOOKS; an install or a wheel leaves them out).
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_ARGS) > $(BUILD).configure.log 2>&1 \
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DTOFU_TEST_HOOKS=ON $(CMAKE_ARGS) > $(BUILD).configure.log 2>&1 \
 	  || { cat $(BUILD).configure.log; exit 1; }
 	@sed -n '/-- The following features/,$$p' $(BUILD).configure.log | grep -v '^-- \(Configuring\|Generating\|Build files\)' || true
 
@@ -53,7 +55,7 @@ python: deps
 #   make asan   the whole C/C++ suite under AddressSanitizer + UBSan (but the
 #               outside-consumer build, which has no sanitizer runtime;
 #               leaks inside libOSMesa suppressed: tests/lsan.supp)
-SANITIZER_ARGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOFU_BUILD_BENCH=OFF -DTOFU_BUILD_EXAMPLES=OFF \
+SANITIZER_ARGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOFU_TEST_HOOKS=ON -DTOFU_BUILD_BENCH=OFF -DTOFU_BUILD_EXAMPLES=OFF \
   -DTOFU_WITH_SWIG=OFF
 tsan: deps
 	@cmake -S . -B build-tsan $(SANITIZER_ARGS) -DTOFU_WITH_HDF5=OFF -DTOFU_WITH_OSMESA=OFF \

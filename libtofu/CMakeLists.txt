@@ -1,23 +1,57 @@
 # libtofu.so: one folder per layer, each using only those before it:
 # core -> mesh -> sim -> (device, io, render) -> scene.
-file(GLOB TOFU_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
-file(GLOB TOFU_MESH_SOURCES CONFIGURE_DEPENDS src/mesh/*.cpp)
-file(GLOB TOFU_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
-file(GLOB TOFU_DEVICE_SOURCES CONFIGURE_DEPENDS src/device/*.cpp)
+set(TOFU_CORE_SOURCES src/core/error.cpp src/core/version.cpp)
+set(TOFU_MESH_SOURCES
+  src/mesh/finish.cpp
+  src/mesh/lattice.cpp
+  src/mesh/mesh_api.cpp
+  src/mesh/mesh_io.cpp
+  src/mesh/relax.cpp
+  src/mesh/shape.cpp
+  src/mesh/triangle_surface.cpp)
+set(TOFU_SIM_SOURCES
+  src/sim/contact.cpp
+  src/sim/energy.cpp
+  src/sim/integrate_exponential.cpp
+  src/sim/integrate_implicit.cpp
+  src/sim/integrate_symplectic.cpp
+  src/sim/integrate_xpbd.cpp
+  src/sim/reaction.cpp
+  src/sim/solid.cpp
+  src/sim/solid_avx2.cpp
+  src/sim/spring_pass.cpp
+  src/sim/spring_pass_avx2.cpp
+  src/sim/stable_time_step.cpp
+  src/sim/tick.cpp
+  src/sim/tool_convex_hull.cpp
+  src/sim/tool_shape.cpp
+  src/sim/visible_surface.cpp
+  src/sim/worker_pool.cpp
+  src/sim/world_api.cpp)
+set(TOFU_DEVICE_SOURCES
+  src/device/device.cpp
+  src/device/device_list.cpp
+  src/device/plugin_loader.cpp
+  src/device/runner.cpp)
 # The optional parts: the real sources when found, else stubs returning
 # TOFU_E_UNSUPPORTED (src/unsupported/). Defaults are built either way.
 if(TOFU_HAVE_HDF5)
-  file(GLOB TOFU_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
+  set(TOFU_IO_SOURCES
+    src/io/checkpoint.cpp
+    src/io/defaults.cpp
+    src/io/h5_image.cpp
+    src/io/h5_isolate.cpp
+    src/io/recording.cpp)
 else()
   set(TOFU_IO_SOURCES src/io/defaults.cpp src/unsupported/io.cpp)
 endif()
 if(TOFU_HAVE_OSMESA)
-  file(GLOB TOFU_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+  set(TOFU_RENDER_SOURCES src/render/defaults.cpp src/render/png.cpp src/render/renderer.cpp)
 else()
   set(TOFU_RENDER_SOURCES src/render/defaults.cpp src/unsupported/render.cpp)
 endif()
 if(TOFU_HAVE_SCENE)
-  file(GLOB TOFU_SCENE_SOURCES CONFIGURE_DEPENDS src/scene/*.cpp)
+  set(TOFU_SCENE_SOURCES src/scene/gif.cpp src/scene/scene_parse.cpp src/scene/scene_run.cpp)
 else()
   set(TOFU_SCENE_SOURCES src/unsupported/scene.cpp)
 endif()
@@ -54,6 +88,15 @@ target_link_options(tofu PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefi
 set_property(TARGET tofu APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tofu.map)
 if(nlohmann_json_FOUND)
   target_link_libraries(tofu PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(tofu PRIVATE TOFU_HAVE_JSON=1)
+endif()
+if(TOFU_TEST_HOOKS)
+  target_compile_definitions(tofu PRIVATE TOFU_TEST_HOOKS=1)
+endif()
+# The fuzz build's coverage counters cross into the HDF5 check's child
+# process and back (io/h5_isolate.cpp).
+if(TOFU_BUILD_FUZZ)
+  target_compile_definitions(tofu PRIVATE TOFU_FUZZ_BUILD=1)
 endif()
 # Plugins are found beside the loaded library (<libdir>/tofu/plugins, where
 # plugins/ installs them), then in this build's plugins/ when the library is

@@ -24,7 +24,10 @@ set(TOFU_CS_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_property(SOURCE tofu.i PROPERTY INCLUDE_DIRECTORIES ${PROJECT_SOURCE_DIR}/libtofu/include)
 set_property(SOURCE tofu.i PROPERTY COMPILE_OPTIONS -namespace Tofu.Native -dllimport tofu_csharp)
 # SWIG reads the public headers: a change to them regenerates the wrapper.
-file(GLOB TOFU_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/libtofu/include/tofu/*.h)
+set(TOFU_PUBLIC_HEADERS)
+foreach(h tofu tofu_device tofu_export tofu_io tofu_plugin tofu_render tofu_scene)
+  list(APPEND TOFU_PUBLIC_HEADERS ${PROJECT_SOURCE_DIR}/libtofu/include/tofu/${h}.h)
+endforeach()
 set_property(SOURCE tofu.i PROPERTY DEPENDS ${TOFU_PUBLIC_HEADERS})
 swig_add_library(tofu_csharp TYPE MODULE LANGUAGE csharp SOURCES tofu.i
   OUTPUT_DIR ${TOFU_CS_SOURCES} OUTFILE_DIR ${CMAKE_CURRENT_BINARY_DIR}/wrap)

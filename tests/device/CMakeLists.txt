@@ -22,8 +22,8 @@ set_target_properties(fake_hd PROPERTIES OUTPUT_NAME HD
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fakehd)
 target_link_libraries(fake_hd PRIVATE Threads::Threads tofu_warnings)
 
-file(GLOB TOFU_DEVICE_TESTS CONFIGURE_DEPENDS test_*.cpp)
-add_executable(tofu_device_tests ${TOFU_DEVICE_TESTS})
+add_executable(tofu_device_tests test_abi.cpp test_loader.cpp test_phantom.cpp test_runner.cpp
+                                 test_runner_ramp.cpp test_safety.cpp test_simulated.cpp)
 target_link_libraries(tofu_device_tests PRIVATE tofu::tofu GTest::gtest_main Threads::Threads
                       tofu_warnings ${CMAKE_DL_LIBS})
 set(TOFU_TEST_PLUGIN_PATH "${TOFU_PLUGIN_BUILD_DIR}:${TEST_PLUGIN_DIR}")

@@ -1,8 +1,7 @@
-# Scenes, tofu-run, HDF5 recordings and checkpoints, OSMesa pictures (issue 5).
+# Scenes, tofu-run, HDF5 recordings and checkpoints, OSMesa pictures.
 # Each test asks the library whether its part is built (TOFU_E_UNSUPPORTED)
 # and checks the stub's sentence when it is not.
-file(GLOB TOFU_SCENE_TESTS CONFIGURE_DEPENDS test_*.cpp)
-add_executable(tofu_scene_tests ${TOFU_SCENE_TESTS})
+add_executable(tofu_scene_tests test_hdf5_isolation.cpp test_io.cpp test_render.cpp test_scene.cpp)
 target_link_libraries(tofu_scene_tests PRIVATE tofu::tofu GTest::gtest_main tofu_warnings)
 target_compile_definitions(tofu_scene_tests PRIVATE
   TOFU_TEST_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes"
@@ -26,6 +25,9 @@ if(TOFU_HAVE_OSMESA)
 endif()
 if(TOFU_HAVE_SCENE)
   target_compile_definitions(tofu_scene_tests PRIVATE TOFU_TEST_HAVE_SCENE=1)
+endif()
+if(TOFU_TEST_HOOKS)  # the library's TOFU_HDF5_CHECK_FAULT
+  target_compile_definitions(tofu_scene_tests PRIVATE TOFU_TEST_HAVE_HOOKS=1)
 endif()
 gtest_discover_tests(tofu_scene_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

@@ -58,7 +58,16 @@ Files make_files(const tofu_mesh* mesh, const std::string& dir) {
 // A host crash handler the child must not run: it would exit 42.
 void host_handler(int) { _exit(42); }
 
+// The faults need the library's test hooks (CMake: TOFU_TEST_HOOKS, on in the
+// Makefile's builds).
+#ifdef TOFU_TEST_HAVE_HOOKS
+#define SKIP_WITHOUT_HOOKS() (void)0
+#else
+#define SKIP_WITHOUT_HOOKS() GTEST_SKIP() << "libtofu built without TOFU_TEST_HOOKS (no TOFU_HDF5_CHECK_FAULT)"
+#endif
+
 TEST(Hdf5Isolation, ChildThatDiesIsADamagedFileAndTheHostLivesOn) {
+  SKIP_WITHOUT_HOOKS();
   MeshPtr mesh = cube(0.005);
   const Files f = make_files(mesh.get(), work_dir("isolation_signal"));
   WorldPtr b = world(mesh.get());
@@ -104,6 +113,7 @@ TEST(Hdf5Isolation, ChildThatDiesIsADamagedFileAndTheHostLivesOn) {
 }
 
 TEST(Hdf5Isolation, ChildMemoryIsCapped) {
+  SKIP_WITHOUT_HOOKS();
   MeshPtr mesh = cube(0.005);
   const Files f = make_files(mesh.get(), work_dir("isolation_alloc"));
   WorldPtr b = world(mesh.get());
@@ -120,6 +130,7 @@ TEST(Hdf5Isolation, ChildMemoryIsCapped) {
 }
 
 TEST(Hdf5Isolation, NoIsolationSkipsTheChild) {
+  SKIP_WITHOUT_HOOKS();
   MeshPtr mesh = cube(0.005);
   const Files f = make_files(mesh.get(), work_dir("isolation_off"));
   WorldPtr b = world(mesh.get());

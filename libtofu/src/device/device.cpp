@@ -9,9 +9,8 @@
 #include <new>
 #include <string>
 
-#if __has_include(<nlohmann/json.hpp>)
+#if TOFU_HAVE_JSON  // CMake: nlohmann-json found
 #include <nlohmann/json.hpp>
-#define TOFU_DEVICE_HAVE_JSON 1
 #endif
 
 #include "core/abi.h"
@@ -29,7 +28,7 @@ tofu_status plugin_failed(tofu_device* d, tofu_status s, const char* what) {
 // The host checks the JSON itself so every plugin reports malformed text
 // the same way; unknown keys only the plugin can know.
 tofu_status check_config(const char* config) {
-#ifdef TOFU_DEVICE_HAVE_JSON
+#if TOFU_HAVE_JSON
   try {
     nlohmann::json j = nlohmann::json::parse(config);
     if (!j.is_object())

@@ -15,23 +15,26 @@
 
 #include "io/h5.h"
 
+#if TOFU_FUZZ_BUILD
 // Under a sanitizer with libFuzzer, a report in the child would run
 // libFuzzer's death callback, which saves the input as the fuzzer's own
-// crash: the child clears it. Weak, so absent (null) in ordinary builds.
+// crash: the child clears it.
 extern "C" void __sanitizer_set_death_callback(void (*)(void)) __attribute__((weak));
 
-// In a fuzz build (-fsanitize-coverage=inline-8bit-counters) the linker
-// bounds this library's coverage counters with these; elsewhere they are
-// null. The child's counts are handed back to the parent (CoverageShare),
-// so libFuzzer still sees which checks of the reader a rejected input hit.
+// With -fsanitize-coverage=inline-8bit-counters the linker bounds this
+// library's coverage counters with these. The child's counts are handed back
+// to the parent (CoverageShare), so libFuzzer still sees which checks of the
+// reader a rejected input hit.
 extern "C" unsigned char __start___sancov_cntrs[] __attribute__((weak, visibility("hidden")));
 extern "C" unsigned char __stop___sancov_cntrs[] __attribute__((weak, visibility("hidden")));
+#endif
 
 namespace tofu::h5 {
 
 namespace {
 
-// Shared memory for the child's coverage counters (fuzz builds only).
+#if TOFU_FUZZ_BUILD
+// Shared memory for the child's coverage counters.
 struct CoverageShare {
   unsigned char* shared = nullptr;
   size_t size = 0;
@@ -47,6 +50,8 @@ struct CoverageShare {
   ~CoverageShare() {
     if (shared) munmap(shared, size);
   }
+  CoverageShare(const CoverageShare&) = delete;
+  CoverageShare& operator=(const CoverageShare&) = delete;
   void save() const {  // child
     if (shared) std::memcpy(shared, __start___sancov_cntrs, size);
   }
@@ -55,7 +60,17 @@ struct CoverageShare {
     for (size_t i = 0; i < size; ++i)
       if (shared[i] > __start___sancov_cntrs[i]) __start___sancov_cntrs[i] = shared[i];
   }
+  static void clear_death_callback() {
+    CoverageShare::clear_death_callback();
+  }
 };
+#else
+struct CoverageShare {  // no coverage counters outside the fuzz build
+  void save() const {}
+  void merge() const {}
+  static void clear_death_callback() {}
+};
+#endif
 
 constexpr uint32_t kMagic = 0x75666f74;  // "tofu": the child's report is complete
 
@@ -90,7 +105,7 @@ uint64_t mapped_bytes() {
 }
 
 [[noreturn]] void child(int fd, uint64_t image_bytes, const std::function<void()>& read, const CoverageShare& cov) {
-  if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
+  CoverageShare::clear_death_callback();
   // A crash must end this process, whatever handlers the host installed.
   for (int s : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGTRAP, SIGSYS, SIGXCPU, SIGALRM}) signal(s, SIG_DFL);
   sigset_t unblock;
@@ -116,8 +131,9 @@ uint64_t mapped_bytes() {
   r.magic = kMagic;
   std::string message;
   try {
-    // Test hook (tests/scene/test_io.cpp, Isolation.*): a child that
-    // crashes, or asks for more memory than its cap, on purpose.
+#if TOFU_TEST_HOOKS
+    // tests/scene/test_hdf5_isolation.cpp: a child that crashes, or asks for
+    // more memory than its cap, on purpose.
     if (const char* fault = std::getenv("TOFU_HDF5_CHECK_FAULT")) {
       if (std::strcmp(fault, "signal") == 0) ::raise(SIGSEGV);
       if (std::strcmp(fault, "alloc") == 0) {
@@ -125,6 +141,7 @@ uint64_t mapped_bytes() {
         big[0] = 1;
       }
     }
+#endif
     read();
     r.status = TOFU_OK;
   } catch (const Error& e) {

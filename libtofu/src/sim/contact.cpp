@@ -1,5 +1,5 @@
-// Step 2 of a tick (paper section 2.4): nodes inside the tool are moved
-// along the tool's motion onto its surface (or by the shortest way out when
+// Steps 1 and 2 of a tick (paper section 2.4): the tool moves to its target;
+// nodes inside the tool are moved along the tool's motion onto its surface (or by the shortest way out when
 // the tool did not carry them in), nodes under the ground onto the ground.
 // A held node then keeps its contact from tick to tick while the network
 // pushes it against the body; Coulomb friction decides how it is held:
@@ -246,6 +246,13 @@ void add_ground_contacts(tofu_world& w, const Friction& mu) {
 }
 
 }  // namespace
+
+// Step 1: the tool moves from its last pose to its target; the contacts
+// below sweep that motion.
+void move_tool(tofu_world& w, Pose* from) {
+  *from = w.tool.pose;
+  if (w.tool.placed) w.tool.pose = w.tool.target;
+}
 
 void update_contacts(tofu_world& w, const Pose& tool_from) {
   const Friction mu = friction_of(w);

@@ -1,11 +1,15 @@
 // Which vector code the tick may use on this CPU (checked once). Each
 // vector loop has a scalar twin with the same operations in the same order
-// (no fused multiply-add), so the two give the same bits; TOFU_NO_SIMD=1 in
-// the environment forces the scalar loops.
+// (no fused multiply-add), so the two give the same bits; in a build with
+// TOFU_TEST_HOOKS, TOFU_NO_SIMD=1 in the environment forces the scalar loops
+// (tests/check_simd.cmake).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#if TOFU_TEST_HOOKS
+#include <cstdlib>
+#endif
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -15,8 +19,16 @@
 namespace tofu {
 
 #if defined(TOFU_HAVE_AVX2_KERNEL)
-// True when the CPU has AVX2 and TOFU_NO_SIMD is not set (checked once).
-bool use_avx2();
+// True when the CPU has AVX2 (and, with the test hooks, TOFU_NO_SIMD is not
+// set). One flag for the whole library: an inline function's static.
+inline bool use_avx2() {
+#if TOFU_TEST_HOOKS
+  static const bool use = __builtin_cpu_supports("avx2") && !std::getenv("TOFU_NO_SIMD");
+#else
+  static const bool use = __builtin_cpu_supports("avx2");
+#endif
+  return use;
+}
 
 #endif
 

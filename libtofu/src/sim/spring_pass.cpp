@@ -82,8 +82,12 @@ SpringPassResult spring_pass(tofu_world& w, const SpringPassOptions& o) {
 }
 
 bool carry_spring_forces() {
+#if TOFU_TEST_HOOKS
   static const bool carry = !std::getenv("TOFU_FRESH_SPRING_FORCES");
   return carry;
+#else
+  return true;
+#endif
 }
 
 void patch_spring_forces(tofu_world& w) {

@@ -43,8 +43,9 @@ inline void compute_spring_forces(tofu_world& w) { spring_pass(w, SpringPassOpti
 // last pass); w.spring_forces_ready says the other springs are current.
 void patch_spring_forces(tofu_world& w);
 
-// TOFU_FRESH_SPRING_FORCES=1 in the environment (read once) makes every tick
-// compute eq 5 afresh instead: tests/check_simd.cmake checks both agree.
+// In a build with TOFU_TEST_HOOKS, TOFU_FRESH_SPRING_FORCES=1 in the
+// environment (read once) makes every tick compute eq 5 afresh instead:
+// tests/check_simd.cmake checks both agree.
 bool carry_spring_forces();
 
 // The sums of eq 5 at node i from w.spring_force, in four independent

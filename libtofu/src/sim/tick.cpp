@@ -1,5 +1,5 @@
 // One fixed tick of tau (paper section 2.6; docs/architecture.md "One tick, step by step"):
-//   1. the tool moves to its target pose            (tool_motion.cpp)
+//   1. the tool moves to its target pose            (contact.cpp)
 //   2. nodes are held on the tool and the ground    (contact.cpp)
 //   3. s substeps of the integrator                 (integrate_substep below: spring_pass.cpp
 //                                                    + integrate_exponential.cpp, or _symplectic,

@@ -1,5 +1,5 @@
 // The mutable state of one simulation (struct tofu_world) and the steps of
-// its tick, one file each: tool_motion, contact, spring_pass (eq 5, eq 8),
+// its tick, one file each: contact (the tool moves, nodes are held), spring_pass (eq 5, eq 8),
 // integrate_*, reaction, energy; tick.cpp runs them in order.
 #pragma once
 
@@ -159,7 +159,7 @@ namespace tofu {
 // tick.cpp: one tick, steps 1-5.
 tofu_status tick(tofu_world& w);
 
-// tool_motion.cpp (step 1): the tool's pose moves to its target.
+// contact.cpp (step 1): the tool's pose moves to its target.
 void move_tool(tofu_world& w, Pose* from);
 // contact.cpp (step 2): hold nodes on the tool and on the ground.
 void update_contacts(tofu_world& w, const Pose& tool_from);
