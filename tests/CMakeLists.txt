@@ -1,10 +1,28 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# C++ unit tests against the public C API: every tests/unit/*.cpp file goes
-# into one GoogleTest binary (one concept per file).
-file(GLOB TOFU_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
-add_executable(tofu_unit_tests ${TOFU_UNIT_TESTS})
+# C++ unit tests against the public C API, in one GoogleTest binary (one
+# concept per file).
+add_executable(tofu_unit_tests
+  unit/test_integrators.cpp
+  unit/test_mesh_bad_input.cpp
+  unit/test_mesh_build.cpp
+  unit/test_mesh_files.cpp
+  unit/test_mesh_import.cpp
+  unit/test_solid_material.cpp
+  unit/test_solid_press.cpp
+  unit/test_world_bad_input.cpp
+  unit/test_world_cutting.cpp
+  unit/test_world_determinism.cpp
+  unit/test_world_equilibrium.cpp
+  unit/test_world_features.cpp
+  unit/test_world_fragments.cpp
+  unit/test_world_free_node.cpp
+  unit/test_world_guard.cpp
+  unit/test_world_press.cpp
+  unit/test_world_spring_pair.cpp
+  unit/test_world_surface.cpp
+  unit/test_world_tool.cpp)
 target_link_libraries(tofu_unit_tests PRIVATE tofu::tofu GTest::gtest_main Eigen3::Eigen tofu_warnings)
 target_compile_definitions(tofu_unit_tests PRIVATE TOFU_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(tofu_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -16,13 +34,18 @@ target_compile_options(tofu_c99_test PRIVATE -Wall -Wextra -Werror -pedantic)
 target_link_libraries(tofu_c99_test PRIVATE tofu::tofu m)
 add_test(NAME c99_api COMMAND tofu_c99_test)
 
-# The AVX2 and scalar paths of the tick give the same bits.
-add_executable(tofu_state_hash c99/state_hash.c)
-target_link_libraries(tofu_state_hash PRIVATE tofu::tofu)
-add_test(NAME simd_matches_scalar
-  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tofu_state_hash> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_simd.cmake)
-add_test(NAME simd_matches_scalar_solid
-  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tofu_state_hash> -DMODEL=solid -P ${CMAKE_CURRENT_SOURCE_DIR}/check_simd.cmake)
+# The AVX2 and scalar paths of the tick give the same bits, and so do the
+# carried and the fresh spring forces: both switched by test hooks.
+if(TOFU_TEST_HOOKS)
+  add_executable(tofu_state_hash c99/state_hash.c)
+  target_link_libraries(tofu_state_hash PRIVATE tofu::tofu)
+  add_test(NAME simd_matches_scalar
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tofu_state_hash> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_simd.cmake)
+  add_test(NAME simd_matches_scalar_solid
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tofu_state_hash> -DMODEL=solid -P ${CMAKE_CURRENT_SOURCE_DIR}/check_simd.cmake)
+else()
+  message(STATUS "simd_matches_scalar skipped: TOFU_TEST_HOOKS is off")
+endif()
 
 # Only tofu_* symbols leave libtofu.so.
 add_test(NAME exported_symbols
@@ -37,25 +60,15 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 # The install tree from a scratch prefix: relocation and the docs' examples.
 add_subdirectory(install)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/device/CMakeLists.txt)
-  add_subdirectory(device)
-endif()
-# The bindings' tests (issue 4): the C++ header; the C# one lives in bindings/swig.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/CMakeLists.txt)
-  add_subdirectory(cpp)
-endif()
+add_subdirectory(device)
+# The bindings' tests: the C++ header; the C# one lives in bindings/swig.
+add_subdirectory(cpp)
 
-# Scenes, tofu-run, recordings, checkpoints and pictures (issue 5).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scene/CMakeLists.txt)
-  add_subdirectory(scene)
-endif()
+# Scenes, tofu-run, recordings, checkpoints and pictures.
+add_subdirectory(scene)
 
-# The bad input catalogue (issue 8): one malformed input per class.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/CMakeLists.txt)
-  add_subdirectory(bad_inputs)
-endif()
+# The bad input catalogue: one malformed input per class.
+add_subdirectory(bad_inputs)
 
-# The stability matrix (issue 6): every integrator on extreme cases; docs/stability.md.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability/CMakeLists.txt)
-  add_subdirectory(stability)
-endif()
+# The stability matrix: every integrator on extreme cases; docs/stability.md.
+add_subdirectory(stability)

@@ -577,6 +577,16 @@ void bind_world(py::module_& m) {
           },
           "Connected groups of nodes over alive springs.")
       .def(
+          "fragment_sizes",
+          [](World& w) {
+            size_t n = 0;
+            check(tofu_world_fragment_sizes(w.use(), nullptr, 0, &n));
+            std::vector<size_t> sizes(n);
+            check(tofu_world_fragment_sizes(w.use(), sizes.data(), sizes.size(), &n));
+            return sizes;
+          },
+          "Node counts of the fragments (connected groups of nodes over alive springs), largest first.")
+      .def(
           "tet_stats",
           [](World& w) {
             tofu_tet_stats t{};

@@ -352,6 +352,12 @@ TOFU_API tofu_status tofu_world_surface(tofu_world* world, tofu_surface* out);
 /* Number of fragments: connected groups of nodes over alive springs (a
    node that lost every spring counts as one). Allocates a scratch array. */
 TOFU_API tofu_status tofu_world_fragment_count(const tofu_world* world, size_t* out);
+/* The node count of each fragment, largest first. Writes up to capacity
+   sizes into sizes (may be NULL when capacity is 0) and sets *count to the
+   number of fragments, so a first call with capacity 0 sizes the array.
+   Allocates scratch arrays. */
+TOFU_API tofu_status tofu_world_fragment_sizes(const tofu_world* world, size_t* sizes, size_t capacity,
+                                               size_t* count);
 
 /* How much of the object is still whole: the tets whose six edges are all
    alive ("intact"; the solid model's stress lives in them), how many of

@@ -28,7 +28,9 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <unordered_map>
+#include <vector>
 
 #include "core/error.h"
 #include "sim/world.h"
@@ -291,12 +293,12 @@ extern "C" tofu_status tofu_world_surface(tofu_world* w, tofu_surface* out) {
   TOFU_GUARD_END
 }
 
-extern "C" tofu_status tofu_world_fragment_count(const tofu_world* w, size_t* out) {
-  using tofu::fail;
-  if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
-  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  TOFU_GUARD_BEGIN
-  const tofu_mesh& mesh = *w->mesh;
+namespace {
+
+// Node counts of the fragments (connected groups of nodes over alive
+// springs), largest first: the one count behind both entry points below.
+std::vector<size_t> fragment_sizes(const tofu_world& w) {
+  const tofu_mesh& mesh = *w.mesh;
   const size_t n = mesh.node_count();
   std::vector<uint32_t> parent(n);
   for (size_t i = 0; i < n; ++i) parent[i] = uint32_t(i);
@@ -304,16 +306,42 @@ extern "C" tofu_status tofu_world_fragment_count(const tofu_world* w, size_t* ou
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  size_t fragments = n;
   for (size_t e = 0; e < mesh.spring_count(); ++e) {
-    if (!w->spring_alive[e]) continue;
+    if (!w.spring_alive[e]) continue;
     const uint32_t a = find(mesh.springs[2 * e]), b = find(mesh.springs[2 * e + 1]);
-    if (a != b) {
-      parent[std::max(a, b)] = std::min(a, b);
-      --fragments;
-    }
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
   }
-  *out = fragments;
+  std::vector<size_t> nodes_at_root(n, 0);
+  for (size_t i = 0; i < n; ++i) ++nodes_at_root[find(uint32_t(i))];
+  std::vector<size_t> sizes;
+  for (size_t c : nodes_at_root)
+    if (c > 0) sizes.push_back(c);
+  std::sort(sizes.begin(), sizes.end(), std::greater<size_t>());
+  return sizes;
+}
+
+}  // namespace
+
+extern "C" tofu_status tofu_world_fragment_count(const tofu_world* w, size_t* out) {
+  using tofu::fail;
+  if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  TOFU_GUARD_BEGIN
+  *out = fragment_sizes(*w).size();
+  return TOFU_OK;
+  TOFU_GUARD_END
+}
+
+extern "C" tofu_status tofu_world_fragment_sizes(const tofu_world* w, size_t* sizes, size_t capacity,
+                                                 size_t* count) {
+  using tofu::fail;
+  if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  if (!count) return fail(TOFU_E_INVALID_ARGUMENT, "count is NULL");
+  if (!sizes && capacity > 0) return fail(TOFU_E_INVALID_ARGUMENT, "sizes is NULL with capacity %zu", capacity);
+  TOFU_GUARD_BEGIN
+  const std::vector<size_t> all = fragment_sizes(*w);
+  std::copy_n(all.begin(), std::min(capacity, all.size()), sizes);
+  *count = all.size();
   return TOFU_OK;
   TOFU_GUARD_END
 }

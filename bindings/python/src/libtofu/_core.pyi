@@ -409,6 +409,8 @@ class World:
         """Largest stable tau (s) for the integrator and current springs (inf if unconditionally stable)."""
     def fragment_count(self) -> int:
         """Connected groups of nodes over alive springs."""
+    def fragment_sizes(self) -> List[int]:
+        """Node counts of the fragments (connected groups of nodes over alive springs), largest first."""
     def tet_stats(self) -> Dict[str, Any]:
         """tet_count, intact_count, inverted_count, intact_volume_ratio (1: the volume is kept)."""
     def surface(self) -> Dict[str, Any]:

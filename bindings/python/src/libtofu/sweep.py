@@ -362,24 +362,6 @@ def _mesh_for(scene: "_core.Scene", doc: Mapping[str, Any], base_dir: Optional[s
     return mesh
 
 
-def _fragment_sizes(springs: np.ndarray, alive: np.ndarray, node_count: int) -> List[int]:
-    """Node counts of the connected groups over alive springs, largest first."""
-    parent = list(range(node_count))
-
-    def find(a: int) -> int:
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
-    for a, b in springs[alive.astype(bool)].tolist():
-        ra, rb = find(a), find(b)
-        if ra != rb:
-            parent[max(ra, rb)] = min(ra, rb)
-    counts = np.bincount([find(i) for i in range(node_count)], minlength=1)
-    return sorted((int(c) for c in counts if c > 0), reverse=True)
-
-
 def _measure(trace: Mapping[str, Any], world, top: float, time_step: float) -> Dict[str, Any]:
     mesh = world.mesh
     spring_count = int(mesh.spring_count)
@@ -396,7 +378,7 @@ def _measure(trace: Mapping[str, Any], world, top: float, time_step: float) -> D
     springs_cut = int(cuts.sum())
     out["springs_cut"] = springs_cut
     out["cut_fraction"] = springs_cut / max(spring_count, 1)
-    sizes = _fragment_sizes(np.asarray(mesh.springs), np.asarray(world.spring_alive), int(mesh.node_count))
+    sizes = world.fragment_sizes()
     out["fragments"] = len(sizes)
     out["largest_fragment"] = sizes[0] if sizes else 0
     out["debris_nodes"] = int(sum(sizes[1:]))
