@@ -1,4 +1,4 @@
-# Benchmarks of issue 7 (Google Benchmark); bench/run_all.sh (or `make bench`)
+# Benchmarks (Google Benchmark); bench/run_all.sh (or `make bench`)
 # runs them all and prints the table. See docs/performance.md.
 add_library(tofu_bench_common STATIC scenes.cpp reference_loop.cpp)
 target_link_libraries(tofu_bench_common PUBLIC tofu::tofu PRIVATE tofu_warnings)
@@ -40,7 +40,7 @@ target_link_libraries(tofu_bench_capacity PRIVATE tofu_bench_common tofu_warning
 add_executable(tofu_peak_memory peak_memory.cpp)
 target_link_libraries(tofu_peak_memory PRIVATE tofu_bench_common tofu_warnings)
 
-# Error against run time of the four integrators (issue 6): bench/accuracy/run.sh.
+# Error against run time of the four integrators (docs/accuracy.md): bench/accuracy/run.sh.
 add_subdirectory(accuracy)
 
 # The real-time runner's timing on the cube press (achieved rate, jitter,

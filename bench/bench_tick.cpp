@@ -1,4 +1,4 @@
-// tofu_bench: the throughput suites of issue 7 (Google Benchmark).
+// tofu_bench: the throughput suites of docs/performance.md (Google Benchmark).
 //
 //   press/cube/<features>        the paper's cube press: round stick in
 //                                contact (3 to 5 mm deep, 1 mm/s), cutting on

@@ -1,4 +1,4 @@
-// The peer of issue 7: Bullet's classic soft body (btSoftBody) given the
+// The peer in docs/performance.md: Bullet's classic soft body (btSoftBody) given the
 // same nodes, masses and links as a libtofu world, stepped at the same tau
 // with its cheapest settings: one position-solver iteration, no velocity,
 // drift or cluster iterations, no collisions (m_cfg.collisions = 0, a

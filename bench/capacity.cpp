@@ -1,5 +1,5 @@
 // tofu_bench_capacity: the largest box that holds 1 kHz with one substep
-// (issue 7). Boxes at the paper's 3.4 mm spacing and density grow by about
+// (docs/performance.md). Boxes at the paper's 3.4 mm spacing and density grow by about
 // 1.26x in springs per step; each is pressed by the round stick at the
 // centre of its top face (3 to 5 mm deep, 1 mm/s) with the features of a
 // haptic scene (cutting, friction, ground; no energies, no render geometry),

@@ -1,4 +1,4 @@
-// tofu_peak_memory: peak resident memory for the 1M-spring box (issue 7).
+// tofu_peak_memory: peak resident memory for the 1M-spring box (docs/performance.md).
 // Builds the box (3.4 mm spacing, about 1M springs), creates a world with
 // every feature on, runs 100 ticks, and prints as one JSON object the
 // resident set after each stage (VmRSS), the peak (getrusage ru_maxrss and

@@ -1,4 +1,4 @@
-// The plain reference loop of issue 7: eqs 2-5 and 8 of the paper written
+// The plain reference loop of docs/performance.md: eqs 2-5 and 8 of the paper written
 // the obvious way, to measure libtofu against on the same mesh in the same
 // process. Array of structs per node and per spring, one loop over springs
 // accumulating eq 5, one loop over nodes applying the exponential update

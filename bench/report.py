@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The table of issue 7 from the three bench programs' output (standard library only).
+"""The performance table of docs/performance.md from the three bench programs' output.
 
     report.py --bench bench.json --capacity capacity.jsonl --memory peak_memory.json
               [--meta meta.json] [--svg docs/figures/ns_per_spring.svg]
@@ -216,7 +216,7 @@ def build_report(bench, context, capacity, memory, meta, capacity2=()):
     lines.append("")
 
     # --- targets
-    lines.append("### The four targets of issue 7")
+    lines.append("### The four performance targets")
     lines.append("")
     trows = []
     if press:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs every benchmark of issue 7 and prints the whole table: libtofu against
+# Runs every benchmark and prints the whole table: libtofu against
 # the plain reference loop, against Bullet and against the paper's 350 Hz,
 # ns/spring across mesh sizes, the largest box at 1 kHz, memory, the real-time
 # runner's rate and jitter on the cube press (bench_runner.cpp). Then writes

@@ -1,4 +1,4 @@
-# libFuzzer targets for every reader of outside data (issue 8; see
+# libFuzzer targets for every reader of outside data (see
 # docs/reliability.md). Only with TOFU_BUILD_FUZZ=ON, in a clang build of its
 # own (fuzz/sanitizers.cmake instruments the library and plugins too):
 #   make fuzz        each target for a fixed number of runs (CI)

@@ -1,4 +1,4 @@
-// Error against run time for the four integrators (issue 6), public C API only.
+// Error against run time for the four integrators (docs/accuracy.md), public C API only.
 //
 // Two scenes, each run to a fixed simulated time T by every integrator over
 // a range of tick lengths tau and substeps s (h = tau / s), and compared

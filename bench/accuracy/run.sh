@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Error against run time of the four integrators (issue 6): runs
+# Error against run time of the four integrators (docs/accuracy.md): runs
 # tofu_accuracy (the cube press and the stiff block's free vibration, every
 # integrator over tau and substeps, against converged references), then
 # plot.py: the CSV (kept as bench/accuracy/accuracy.csv),

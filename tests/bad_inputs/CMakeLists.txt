@@ -1,4 +1,4 @@
-# The bad input catalogue (issue 8): catalogue.tsv lists one malformed
+# The bad input catalogue: catalogue.tsv lists one malformed
 # input per class and the status and message it must produce; one ctest
 # test per row (gtest_discover_tests), each run in a child process.
 add_executable(tofu_bad_inputs_test test_bad_inputs.cpp)

@@ -1,4 +1,4 @@
-// The bad input catalogue (issue 8): every row of catalogue.tsv is one
+// The bad input catalogue (docs/reliability.md): every row of catalogue.tsv is one
 // malformed input, loaded by the reader of its kind in a child process
 // (so a crash or a hang is reported as such, not lost with the test
 // binary), and compared with the status and message substring it must

@@ -1,4 +1,4 @@
-# The stability matrix of issue 6 (every integrator on extreme cases):
+# The stability matrix (every integrator on extreme cases):
 # tests/stability/make_table.sh runs it with TOFU_STABILITY_TABLE set and
 # writes docs/stability.md.
 add_executable(tofu_stability_tests stability_matrix.cpp)

@@ -1,4 +1,4 @@
-// The stability matrix of issue 6: extreme cases, every integrator. Each
+// The stability matrix (docs/stability.md): extreme cases, every integrator. Each
 // case either runs with finite values and bounded motion, or is refused
 // with a clear status: TOFU_E_UNSTABLE from the tick guard ("guarded"), or
 // TOFU_E_INVALID_ARGUMENT when the mesh or world is created ("refused").
