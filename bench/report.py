@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The performance table of docs/performance.md from the three bench programs' output.
+"""The performance table of docs/performance.md from the three bench programs' output
+(the figure through bench/plotting.py: matplotlib).
 
     report.py --bench bench.json --capacity capacity.jsonl --memory peak_memory.json
               [--meta meta.json] [--svg docs/figures/ns_per_spring.svg]
@@ -16,6 +17,7 @@ import math
 import re
 import sys
 
+import plotting
 from doc_section import replace_generated
 
 PAPER_HZ = 350.0
@@ -107,10 +109,7 @@ def fmt_ratio(x):
     return "n/a" if x is None else f"{x:.2f}x"
 
 
-def table(header, rows):
-    out = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
-    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return "\n".join(out)
+table = plotting.markdown_table
 
 
 # ----------------------------------------------------------------- report
@@ -413,87 +412,28 @@ def build_report(bench, context, capacity, memory, meta, capacity2=()):
 # ----------------------------------------------------------------- plot
 
 
-def svg_plot(bench, capacity, path):
+def plot_ns_per_spring(bench, capacity, path):
     """ns per spring against springs, log-log, one line per series."""
     series = []
 
-    def add(label, color, names, dash=""):
+    def add(label, color, names, style=plotting.SOLID):
         pts = [(bench[n]["springs"], bench[n]["ns/spring"]) for n in names if n in bench]
         if pts:
-            series.append((label, color, pts, dash))
+            series.append((label, color, style, sorted(pts)))
 
     add("libtofu, all features (free block)", "#1f77b4", [f"free/{m}/all" for m in MESHES])
     add("libtofu, no features (free fall)", "#2ca02c", [f"free/{m}/none" for m in MESHES])
     add("libtofu, cutting only (= reference work)", "#17becf", [f"free/{m}/cutting" for m in MESHES])
     sweep = [(r["springs"], r["ns_per_spring"]) for r in capacity if "ticks_per_s" in r]
     if sweep:
-        series.append(("libtofu, haptic press (capacity sweep)", "#9467bd", sweep, "2,3"))
-    add("plain reference loop", "#ff7f0e", [f"reference/{m}" for m in MESHES], "6,3")
-    add("Bullet btSoftBody", "#d62728", [f"bullet/{m}" for m in MESHES], "6,3")
+        series.append(("libtofu, haptic press (capacity sweep)", "#9467bd", plotting.DOTTED, sorted(sweep)))
+    add("plain reference loop", "#ff7f0e", [f"reference/{m}" for m in MESHES], plotting.DASHED)
+    add("Bullet btSoftBody", "#d62728", [f"bullet/{m}" for m in MESHES], plotting.DASHED)
     if not series:
         return
-    xs = [x for _, _, p, _ in series for x, _ in p]
-    ys = [y for _, _, p, _ in series for _, y in p]
-    x0, x1 = 10 ** math.floor(math.log10(min(xs))), 10 ** math.ceil(math.log10(max(xs)))
-    y0 = 10 ** math.floor(math.log10(min(ys)))
-    y1 = 10 ** math.ceil(math.log10(max(ys)))
-    if y1 / y0 < 100:
-        y1 = y0 * 100
-    W, H, L, R, T, B = 780, 470, 70, 45, 40, 60
-    pw, ph = W - L - R, H - T - B
-
-    def px(x):
-        return L + pw * (math.log10(x) - math.log10(x0)) / (math.log10(x1) - math.log10(x0))
-
-    def py(y):
-        return T + ph * (1 - (math.log10(y) - math.log10(y0)) / (math.log10(y1) - math.log10(y0)))
-
-    o = [
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" '
-        'font-family="sans-serif" font-size="12">',
-        f'<rect width="{W}" height="{H}" fill="white"/>',
-        f'<text x="{W / 2}" y="22" text-anchor="middle" font-size="14">libtofu: cost per spring per substep against mesh size</text>',
-    ]
-    d = x0
-    while d <= x1 * 1.0001:
-        for k in range(1, 10):
-            v = d * k
-            if v > x1 * 1.0001:
-                break
-            X = px(v)
-            o.append(f'<line x1="{X:.1f}" y1="{T}" x2="{X:.1f}" y2="{T + ph}" stroke="#{"ccc" if k == 1 else "eee"}"/>')
-        o.append(f'<text x="{px(d):.1f}" y="{T + ph + 18}" text-anchor="middle">{fmt_int(d)}</text>')
-        d *= 10
-    d = y0
-    while d <= y1 * 1.0001:
-        for k in range(1, 10):
-            v = d * k
-            if v > y1 * 1.0001:
-                break
-            Y = py(v)
-            o.append(f'<line x1="{L}" y1="{Y:.1f}" x2="{L + pw}" y2="{Y:.1f}" stroke="#{"ccc" if k == 1 else "eee"}"/>')
-            if k in (1, 2, 5):
-                o.append(f'<text x="{L - 6}" y="{Y + 4:.1f}" text-anchor="end">{fmt_num(v)}</text>')
-        d *= 10
-    o.append(f'<rect x="{L}" y="{T}" width="{pw}" height="{ph}" fill="none" stroke="#333"/>')
-    o.append(f'<text x="{L + pw / 2}" y="{H - 18}" text-anchor="middle">springs (log scale)</text>')
-    o.append(
-        f'<text x="16" y="{T + ph / 2}" text-anchor="middle" transform="rotate(-90 16 {T + ph / 2})">'
-        "ns per spring per substep (log scale)</text>"
-    )
-    for i, (label, color, pts, dash) in enumerate(series):
-        pts = sorted(pts)
-        path_d = " ".join(f"{'M' if j == 0 else 'L'}{px(x):.1f},{py(y):.1f}" for j, (x, y) in enumerate(pts))
-        extra = f' stroke-dasharray="{dash}"' if dash else ""
-        o.append(f'<path d="{path_d}" fill="none" stroke="{color}" stroke-width="2"{extra}/>')
-        for x, y in pts:
-            o.append(f'<circle cx="{px(x):.1f}" cy="{py(y):.1f}" r="3" fill="{color}"/>')
-        ly = T + 16 + 16 * i
-        o.append(f'<line x1="{L + 12}" y1="{ly - 4}" x2="{L + 36}" y2="{ly - 4}" stroke="{color}" stroke-width="2"{extra}/>')
-        o.append(f'<text x="{L + 42}" y="{ly}">{label}</text>')
-    o.append("</svg>")
-    with open(path, "w") as f:
-        f.write("\n".join(o) + "\n")
+    fig, (ax,) = plotting.figure(780, 470, "libtofu: cost per spring per substep against mesh size")
+    plotting.loglog_panel(ax, "", series, "springs (log scale)", "ns per spring per substep (log scale)")
+    plotting.save(fig, path)
 
 
 # ----------------------------------------------------------------- main
@@ -517,7 +457,7 @@ def main():
     text = build_report(bench, context, capacity, memory, meta, capacity2)
     print(text)
     if a.svg:
-        svg_plot(bench, capacity, a.svg)
+        plot_ns_per_spring(bench, capacity, a.svg)
     if a.doc:
         replace_generated(a.doc, text)
 

@@ -78,7 +78,10 @@ else
 fi
 echo >&2
 
-report=(python3 "$root/bench/report.py" --bench "$out/bench.json" --capacity "$out/capacity.jsonl"
+# The figures need matplotlib (python3-matplotlib; PYTHON=... to choose).
+py=${PYTHON:-python3}
+"$py" -c "import matplotlib" 2>/dev/null || py=/usr/bin/python3
+report=("$py" "$root/bench/report.py" --bench "$out/bench.json" --capacity "$out/capacity.jsonl"
         --capacity2 "$out/capacity2.jsonl"
         --memory "$out/peak_memory.json" --meta "$out/meta.json")
 if [ $quick = 1 ]; then

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Work-precision plots, convergence orders and the 1 ms recommendation from
-tofu_accuracy's CSV (standard library only).
+tofu_accuracy's CSV (the figures through bench/plotting.py: matplotlib).
 
     plot.py --csv accuracy.csv [--meta meta.json] [--svg-dir docs/figures]
             [--doc docs/accuracy.md] [--budget-us 500]
@@ -19,6 +19,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import plotting  # noqa: E402
 from doc_section import replace_generated  # noqa: E402
 
 INTEGRATORS = ["exponential", "symplectic_euler", "implicit_euler", "xpbd"]
@@ -104,10 +105,7 @@ def fmt_h(h):
     return f"{h * 1e9:.3g} ns"
 
 
-def table(header, rows):
-    out = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
-    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return "\n".join(out)
+table = plotting.markdown_table
 
 
 # ----------------------------------------------------------------- orders
@@ -142,126 +140,43 @@ def order(runs, scene, sweep, integ, key, finest=4):
 # ----------------------------------------------------------------- plot
 
 
-def svg_panel(o, x0px, y0px, W, H, title, series, xlabel, ylabel, vlines=()):
-    """One log-log panel at (x0px, y0px) of size W x H; series = [(label, color, dash, [(x, y)])]."""
-    xs = [x for *_, pts in series for x, _ in pts]
-    ys = [y for *_, pts in series for _, y in pts]
-    xs += [v for v, _ in vlines]
-    if not xs or not ys:
-        return
-    lx0, lx1 = math.floor(math.log10(min(xs))), math.ceil(math.log10(max(xs)))
-    ly0, ly1 = math.floor(math.log10(min(ys))), math.ceil(math.log10(max(ys)))
-    if lx1 == lx0:
-        lx1 += 1
-    if ly1 == ly0:
-        ly1 += 1
-    L, R, T, B = 70, 15, 30, 50
-    pw, ph = W - L - R, H - T - B
-
-    def px(x):
-        return x0px + L + pw * (math.log10(x) - lx0) / (lx1 - lx0)
-
-    def py(y):
-        return y0px + T + ph * (1 - (math.log10(y) - ly0) / (ly1 - ly0))
-
-    o.append(f'<text x="{x0px + L + pw / 2}" y="{y0px + 20}" text-anchor="middle" font-size="13">{title}</text>')
-    for e in range(lx0, lx1 + 1):
-        for k in range(1, 10):
-            v = 10.0**e * k
-            if math.log10(v) > lx1 + 1e-9:
-                break
-            X = px(v)
-            o.append(f'<line x1="{X:.1f}" y1="{y0px + T}" x2="{X:.1f}" y2="{y0px + T + ph}" stroke="#{"ccc" if k == 1 else "eee"}"/>')
-        o.append(f'<text x="{px(10.0**e):.1f}" y="{y0px + T + ph + 16}" text-anchor="middle">1e{e}</text>')
-    for e in range(ly0, ly1 + 1):
-        for k in range(1, 10):
-            v = 10.0**e * k
-            if math.log10(v) > ly1 + 1e-9:
-                break
-            Y = py(v)
-            o.append(f'<line x1="{x0px + L}" y1="{Y:.1f}" x2="{x0px + L + pw}" y2="{Y:.1f}" stroke="#{"ccc" if k == 1 else "eee"}"/>')
-        o.append(f'<text x="{x0px + L - 5}" y="{py(10.0**e) + 4:.1f}" text-anchor="end">1e{e}</text>')
-    for n, (v, label) in enumerate(vlines):
-        X = px(v)
-        ty = y0px + T + ph - 6 if n % 2 == 0 else y0px + T + 14
-        o.append(f'<line x1="{X:.1f}" y1="{y0px + T}" x2="{X:.1f}" y2="{y0px + T + ph}" stroke="#f0a000" stroke-width="1.5" stroke-dasharray="4,3"/>')
-        o.append(f'<text x="{X + 4:.1f}" y="{ty}" text-anchor="start" fill="#b07000" font-size="11">{label}</text>')
-    o.append(f'<rect x="{x0px + L}" y="{y0px + T}" width="{pw}" height="{ph}" fill="none" stroke="#333"/>')
-    o.append(f'<text x="{x0px + L + pw / 2}" y="{y0px + H - 12}" text-anchor="middle">{xlabel}</text>')
-    cy = y0px + T + ph / 2
-    o.append(f'<text x="{x0px + 16}" y="{cy}" text-anchor="middle" transform="rotate(-90 {x0px + 16} {cy})">{ylabel}</text>')
-    for label, color, dash, pts in series:
-        if not pts:
-            continue
-        # points come in the order of the step h (the callers sort them), so a
-        # curve joins neighbouring steps even where timing noise crosses it
-        d = " ".join(f"{'M' if j == 0 else 'L'}{px(x):.1f},{py(y):.1f}" for j, (x, y) in enumerate(pts))
-        extra = f' stroke-dasharray="{dash}"' if dash else ""
-        o.append(f'<path d="{d}" fill="none" stroke="{color}" stroke-width="2"{extra}/>')
-        for x, y in pts:
-            o.append(f'<circle cx="{px(x):.1f}" cy="{py(y):.1f}" r="3" fill="{color}"/>')
-
-
-def legend(o, x, y, entries):
-    for i, (label, color, dash) in enumerate(entries):
-        ly = y + 16 * i
-        extra = f' stroke-dasharray="{dash}"' if dash else ""
-        o.append(f'<line x1="{x}" y1="{ly - 4}" x2="{x + 24}" y2="{ly - 4}" stroke="{color}" stroke-width="2"{extra}/>')
-        o.append(f'<text x="{x + 30}" y="{ly}">{label}</text>')
-
-
-def svg_open(W, H, title):
-    return [
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" '
-        'font-family="sans-serif" font-size="12">',
-        f'<rect width="{W}" height="{H}" fill="white"/>',
-        f'<text x="{W / 2}" y="20" text-anchor="middle" font-size="15">{title}</text>',
-    ]
+SWEEP_NOTE = "solid: tau = 1 ms, substeps 1, 2, 4, 8; dashed: substeps 1, tau 4 ms .. 0.25 ms"
 
 
 def plot_press(runs, path, budget_us):
-    W, H = 1000, 500
-    o = svg_open(W, H, "Cube press (paper's cube, round stick, 1 mm/s, to before the first cut): error against CPU time")
+    fig, axes = plotting.figure(
+        1000, 500, "Cube press (paper's cube, round stick, 1 mm/s, to before the first cut): error against CPU time", 2)
     vlines = [(1.0, "real time"), (budget_us * 1e-6 / 1e-3, f"{budget_us:g} us per 1 ms tick")]
-    for k, (key, ylabel) in enumerate([("pos_rel", "RMS node position error / RMS displacement"),
-                                       ("force_rel", "RMS tool force error / RMS force")]):
+    for ax, (key, title, ylabel) in zip(axes, [
+            ("pos_rel", "node positions at T", "RMS node position error / RMS displacement"),
+            ("force_rel", "tool force (eq 6), over time", "RMS tool force error / RMS force")]):
         series = []
         for integ in INTEGRATORS:
-            for sweep, dash in (("substeps", ""), ("tau", "6,3")):
+            for sweep, style in (("substeps", plotting.SOLID), ("tau", plotting.DASHED)):
+                # points in the order of the step h, so a curve joins
+                # neighbouring steps even where timing noise crosses it
                 pts = [(r["cpu_per_sim_s"], r[key]) for r in sorted(runs, key=lambda r: -r["h"])
                        if r["scene"] == "press" and r["sweep"] == sweep and r["integrator"] == integ
                        and r["status"] == "ok" and finite(r[key]) and finite(r["cpu_per_sim_s"])]
-                series.append((LABEL[integ], COLOR[integ], dash, pts))
-        svg_panel(o, 500 * k, 30, 500, 400, ["node positions at T", "tool force (eq 6), over time"][k], series,
-                  "CPU seconds per simulated second (log)", ylabel, vlines)
-    legend(o, 90, 470, [(LABEL[i], COLOR[i], "") for i in INTEGRATORS[:2]])
-    legend(o, 330, 470, [(LABEL[i], COLOR[i], "") for i in INTEGRATORS[2:]])
-    legend(o, 560, 470, [("solid: tau = 1 ms, substeps 1, 2, 4, 8", "#555", ""),
-                         ("dashed: substeps 1, tau 4 ms .. 0.25 ms", "#555", "6,3")])
-    o.append("</svg>")
-    with open(path, "w") as f:
-        f.write("\n".join(o) + "\n")
+                series.append((LABEL[integ] if sweep == "substeps" else "_nolegend_", COLOR[integ], style, pts))
+        plotting.loglog_panel(ax, title, series, "CPU seconds per simulated second (log)", ylabel, vlines)
+    plotting.save(fig, path, SWEEP_NOTE)
 
 
 def plot_vibration(runs, path):
-    W, H = 1000, 470
-    o = svg_open(W, H, "Free vibration of a stiff block (k 3000 N/m, alpha 0.01, 10 ms): error against CPU time and step")
+    fig, (work, conv) = plotting.figure(
+        1000, 470, "Free vibration of a stiff block (k 3000 N/m, alpha 0.01, 10 ms): error against CPU time and step", 2)
     series_cpu, series_h = [], []
     for integ in INTEGRATORS:
         ok = [r for r in sorted(runs, key=lambda r: -r["h"]) if r["scene"] == "vibration" and r["integrator"] == integ
               and r["status"] == "ok" and finite(r["pos_rel"])]
-        series_cpu.append((LABEL[integ], COLOR[integ], "", [(r["cpu_per_sim_s"], r["pos_rel"]) for r in ok]))
-        series_h.append((LABEL[integ], COLOR[integ], "", [(r["h"], r["pos_rel"]) for r in ok]))
-    svg_panel(o, 0, 30, 500, 390, "work-precision", series_cpu, "CPU seconds per simulated second (log)",
-              "RMS position error / RMS displacement", [(1.0, "real time")])
-    svg_panel(o, 500, 30, 500, 390, "convergence (tau 1 ms, h = tau / substeps)", series_h, "h, s (log)",
-              "RMS position error / RMS displacement")
-    legend(o, 90, 445, [(LABEL[i], COLOR[i], "") for i in INTEGRATORS[:2]])
-    legend(o, 330, 445, [(LABEL[i], COLOR[i], "") for i in INTEGRATORS[2:]])
-    o.append('<text x="560" y="445">missing points: the run was refused by the tick guard or diverged</text>')
-    o.append("</svg>")
-    with open(path, "w") as f:
-        f.write("\n".join(o) + "\n")
+        series_cpu.append((LABEL[integ], COLOR[integ], plotting.SOLID, [(r["cpu_per_sim_s"], r["pos_rel"]) for r in ok]))
+        series_h.append((LABEL[integ], COLOR[integ], plotting.SOLID, [(r["h"], r["pos_rel"]) for r in ok]))
+    plotting.loglog_panel(work, "work-precision", series_cpu, "CPU seconds per simulated second (log)",
+                          "RMS position error / RMS displacement", [(1.0, "real time")])
+    plotting.loglog_panel(conv, "convergence (tau 1 ms, h = tau / substeps)", series_h, "h, s (log)",
+                          "RMS position error / RMS displacement")
+    plotting.save(fig, path, "missing points: the run was refused by the tick guard or diverged")
 
 
 # ----------------------------------------------------------------- report

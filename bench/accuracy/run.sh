@@ -56,7 +56,10 @@ json.dump({"date": "$date", "cpu": "$cpu", "cores": "$(nproc)", "git": "$git_rev
            "elapsed": "took $((elapsed / 60)) min $((elapsed % 60)) s of wall time"}, open(sys.argv[1], "w"))
 PY
 
-plot=(python3 "$root/bench/accuracy/plot.py" --csv "$out/accuracy.csv" --meta "$out/meta.json")
+# The figures need matplotlib (python3-matplotlib; PYTHON=... to choose).
+py=${PYTHON:-python3}
+"$py" -c "import matplotlib" 2>/dev/null || py=/usr/bin/python3
+plot=("$py" "$root/bench/accuracy/plot.py" --csv "$out/accuracy.csv" --meta "$out/meta.json")
 if [ $quick = 1 ]; then
   "${plot[@]}" --svg-dir "$out"
   echo "run.sh: quick run: $out/accuracy.csv and $out/accuracy_*.svg (docs untouched)" >&2
