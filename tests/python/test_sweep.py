@@ -13,7 +13,7 @@ import libtofu
 pd = pytest.importorskip("pandas")
 from libtofu import sweep  # noqa: E402
 
-from conftest import REPO  # noqa: E402
+from conftest import REPO, bare_world  # noqa: E402
 
 SCENE = REPO / "examples" / "scenes" / "paper_cube_press.json"
 # A coarse cube (5 mm spacing, 365 nodes) pressed 7 mm in (8 s, 8000 ticks): fast points.
@@ -240,3 +240,17 @@ def test_paper_sweep_grid_and_heat_maps(tmp_path, serial_table):
     df.loc[0, "stable"] = False
     maps = mod.heat_maps(df, tmp_path)
     assert (tmp_path / "sweep_springs_cut.png").stat().st_size > 1000 and len(maps) >= 8
+
+
+def test_fragment_sizes_of_a_chain_pulled_apart():
+    """World.fragment_sizes (tofu_world_fragment_sizes): a chain of five nodes
+    1 cm apart whose last two are pulled 5 cm away is two pieces, of 3 and 2."""
+    nodes = [[0.01 * i, 0.0, 0.0] for i in range(5)]
+    world = bare_world(libtofu.Mesh.from_springs(nodes, [[i, i + 1] for i in range(4)]))
+    assert world.fragment_sizes() == [5]
+    x = np.array(nodes)
+    x[3:, 0] += 0.05
+    world.set_state(positions=x)
+    world.step(1)
+    assert world.fragment_sizes() == [3, 2]
+    assert world.fragment_count() == 2
