@@ -38,14 +38,15 @@ test: build python
 	@$(VENV)/bin/python -m pytest -q -p no:cacheprovider tests/python
 
 # The Python package (bindings/python) in the venv $(VENV) with every extra
-# (libtofu[all]: sweep, dask, io, plot, parquet) and pytest: the README's pip
+# (libtofu[all]: sweep, dask, io, plot, parquet), pytest, and pybind11-stubgen
+# (tests/python/test_stub.py checks the committed stub against it): the README's pip
 # command; its CMake build folder build/python/ is kept, so a second run only
 # rebuilds what changed.
 VENV ?= $(BUILD)/venv
 python: deps
 	@test -x $(VENV)/bin/python || python3 -m venv $(VENV)
 	@$(VENV)/bin/python -m pip install -q --disable-pip-version-check numpy "scikit-build-core>=0.10" "pybind11>=2.12" \
-	  meshio vtk
+	  meshio vtk pybind11-stubgen
 	@CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(VENV)/bin/python -m pip install -q --disable-pip-version-check \
 	  --no-build-isolation "./bindings/python[all,test]"
 
