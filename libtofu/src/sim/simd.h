@@ -20,7 +20,9 @@ namespace tofu {
 
 #if defined(TOFU_HAVE_AVX2_KERNEL)
 // True when the CPU has AVX2 (and, with the test hooks, TOFU_NO_SIMD is not
-// set). One flag for the whole library: an inline function's static.
+// set). One flag for the whole library: an inline function's static. Call it
+// only from units built without -mavx2 (the callers decide, the _avx2 units
+// run): a copy compiled with -mavx2 could be the one the linker keeps.
 inline bool use_avx2() {
 #if TOFU_TEST_HOOKS
   static const bool use = __builtin_cpu_supports("avx2") && !std::getenv("TOFU_NO_SIMD");
