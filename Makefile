@@ -14,8 +14,10 @@ all: build
 deps:
 	@scripts/install-deps.sh
 
+# The Makefile's builds are test builds: the library's test hooks are on
+# (TOFU_TEST_HOOKS; an install or a wheel leaves them out).
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_ARGS) > $(BUILD).configure.log 2>&1 \
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DTOFU_TEST_HOOKS=ON $(CMAKE_ARGS) > $(BUILD).configure.log 2>&1 \
 	  || { cat $(BUILD).configure.log; exit 1; }
 	@sed -n '/-- The following features/,$$p' $(BUILD).configure.log | grep -v '^-- \(Configuring\|Generating\|Build files\)' || true
 
@@ -36,14 +38,15 @@ test: build python
 	@$(VENV)/bin/python -m pytest -q -p no:cacheprovider tests/python
 
 # The Python package (bindings/python) in the venv $(VENV) with every extra
-# (libtofu[all]: sweep, dask, io, plot, parquet) and pytest: the README's pip
+# (libtofu[all]: sweep, dask, io, plot, parquet), pytest, and pybind11-stubgen
+# (tests/python/test_stub.py checks the committed stub against it): the README's pip
 # command; its CMake build folder build/python/ is kept, so a second run only
 # rebuilds what changed.
 VENV ?= $(BUILD)/venv
 python: deps
 	@test -x $(VENV)/bin/python || python3 -m venv $(VENV)
 	@$(VENV)/bin/python -m pip install -q --disable-pip-version-check numpy "scikit-build-core>=0.10" "pybind11>=2.12" \
-	  meshio vtk
+	  meshio vtk pybind11-stubgen
 	@CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(VENV)/bin/python -m pip install -q --disable-pip-version-check \
 	  --no-build-isolation "./bindings/python[all,test]"
 
@@ -53,7 +56,7 @@ python: deps
 #   make asan   the whole C/C++ suite under AddressSanitizer + UBSan (but the
 #               outside-consumer build, which has no sanitizer runtime;
 #               leaks inside libOSMesa suppressed: tests/lsan.supp)
-SANITIZER_ARGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOFU_BUILD_BENCH=OFF -DTOFU_BUILD_EXAMPLES=OFF \
+SANITIZER_ARGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOFU_TEST_HOOKS=ON -DTOFU_BUILD_BENCH=OFF -DTOFU_BUILD_EXAMPLES=OFF \
   -DTOFU_WITH_SWIG=OFF
 tsan: deps
 	@cmake -S . -B build-tsan $(SANITIZER_ARGS) -DTOFU_WITH_HDF5=OFF -DTOFU_WITH_OSMESA=OFF \

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs every benchmark of issue 7 and prints the whole table: libtofu against
+# Runs every benchmark and prints the whole table: libtofu against
 # the plain reference loop, against Bullet and against the paper's 350 Hz,
 # ns/spring across mesh sizes, the largest box at 1 kHz, memory, the real-time
 # runner's rate and jitter on the cube press (bench_runner.cpp). Then writes
@@ -78,7 +78,10 @@ else
 fi
 echo >&2
 
-report=(python3 "$root/bench/report.py" --bench "$out/bench.json" --capacity "$out/capacity.jsonl"
+# The figures need matplotlib (python3-matplotlib; PYTHON=... to choose).
+py=${PYTHON:-python3}
+"$py" -c "import matplotlib" 2>/dev/null || py=/usr/bin/python3
+report=("$py" "$root/bench/report.py" --bench "$out/bench.json" --capacity "$out/capacity.jsonl"
         --capacity2 "$out/capacity2.jsonl"
         --memory "$out/peak_memory.json" --meta "$out/meta.json")
 if [ $quick = 1 ]; then

@@ -1,11 +1,15 @@
 // Which vector code the tick may use on this CPU (checked once). Each
 // vector loop has a scalar twin with the same operations in the same order
-// (no fused multiply-add), so the two give the same bits; TOFU_NO_SIMD=1 in
-// the environment forces the scalar loops, TOFU_NO_AVX512=1 the AVX2 ones.
+// (no fused multiply-add), so the two give the same bits; in a build with
+// TOFU_TEST_HOOKS, TOFU_NO_SIMD=1 in the environment forces the scalar loops
+// and TOFU_NO_AVX512=1 the AVX2 ones (tests/check_simd.cmake).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#if TOFU_TEST_HOOKS
+#include <cstdlib>
+#endif
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -15,11 +19,30 @@
 namespace tofu {
 
 #if defined(TOFU_HAVE_AVX2_KERNEL)
-// True when the CPU has AVX2 and TOFU_NO_SIMD is not set (checked once).
-bool use_avx2();
-// True when the CPU has AVX-512F and neither TOFU_NO_SIMD nor TOFU_NO_AVX512
-// is set (the solid model's element pass; checked once).
-bool use_avx512();
+// True when the CPU has AVX2 (and, with the test hooks, TOFU_NO_SIMD is not
+// set). One flag for the whole library: an inline function's static. Call it
+// only from units built without -mavx2 (the callers decide, the _avx2 units
+// run): a copy compiled with -mavx2 could be the one the linker keeps.
+inline bool use_avx2() {
+#if TOFU_TEST_HOOKS
+  static const bool use = __builtin_cpu_supports("avx2") && !std::getenv("TOFU_NO_SIMD");
+#else
+  static const bool use = __builtin_cpu_supports("avx2");
+#endif
+  return use;
+}
+
+// True when the CPU has AVX-512F and AVX2 is used (and, with the test
+// hooks, TOFU_NO_AVX512 is not set): the solid model's element pass. The
+// same rule for its callers as use_avx2's.
+inline bool use_avx512() {
+#if TOFU_TEST_HOOKS
+  static const bool use = use_avx2() && __builtin_cpu_supports("avx512f") && !std::getenv("TOFU_NO_AVX512");
+#else
+  static const bool use = use_avx2() && __builtin_cpu_supports("avx512f");
+#endif
+  return use;
+}
 
 #endif
 
