@@ -38,10 +38,11 @@ target_compile_definitions(tofu PRIVATE TOFU_BUILDING_LIBRARY)
 # vector intrinsics (plain vector arithmetic inside) where the target has FMA,
 # and the scalar loops differently, and the SIMD and scalar paths must agree.
 target_compile_options(tofu PRIVATE -fno-math-errno -ffp-contract=off)
-# The vector loops (the spring pass, the solid's elements) have units of their own, the only ones built
-# with -mavx2; the library calls it when the CPU has AVX2 (sim/simd.h).
+# The vector loops (the spring pass, the exponential node pass, the solid's elements) have units of
+# their own, the only ones built with -mavx2; the library calls them when the CPU has AVX2 (sim/simd.h).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set_source_files_properties(src/sim/spring_pass_avx2.cpp src/sim/solid_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(src/sim/spring_pass_avx2.cpp src/sim/integrate_exponential_avx2.cpp
+                              src/sim/solid_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
 endif()
 target_include_directories(tofu
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -21,6 +21,7 @@
 //    of its smallest extent, so a fast tool meets every node in its path.
 #include <cmath>
 
+#include "sim/spring_law.h"
 #include "sim/world.h"
 
 namespace tofu {
@@ -53,13 +54,14 @@ double local_energy(const tofu_world& w, uint32_t i) {
   const double m = w.masses[i];
   double e = 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) -
              m * (g[0] * x[3 * i] + g[1] * x[3 * i + 1] + g[2] * x[3 * i + 2]);
+  const double half_k = 0.5 * w.def.material.spring_k;
   for (uint32_t j = mesh.node_spring_offset[i]; j < mesh.node_spring_offset[i + 1]; ++j) {
     const uint32_t slot = mesh.node_spring_slot[j];
     if (!w.spring_alive[slot >> 1]) continue;
     const size_t o = 3 * size_t(mesh.springs[slot ^ 1]);
-    const double dx = x[o] - x[3 * i], dy = x[o + 1] - x[3 * i + 1], dz = x[o + 2] - x[3 * i + 2];
-    const double stretch = std::sqrt(dx * dx + dy * dy + dz * dz) - mesh.rest_lengths[slot >> 1];
-    e += 0.5 * w.def.material.spring_k * stretch * stretch;
+    e += spring_energy(spring_of(x[o] - x[3 * i], x[o + 1] - x[3 * i + 1], x[o + 2] - x[3 * i + 2],
+                                 mesh.rest_lengths[slot >> 1]),
+                       half_k);
   }
   return e;
 }

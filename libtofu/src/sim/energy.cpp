@@ -3,6 +3,7 @@
 // the origin).
 #include <cmath>
 
+#include "sim/spring_law.h"
 #include "sim/world.h"
 
 namespace tofu {
@@ -35,15 +36,13 @@ void update_energy(tofu_world& w, double elastic) {
     w.elastic_energy = elastic;
     return;
   }
-  const double k = w.def.material.spring_k;
+  const double half_k = 0.5 * w.def.material.spring_k;
   double elastic_sum = 0;
   for (size_t e = 0; e < s; ++e) {
     if (!w.spring_alive[e]) continue;
     const double* a = x + 3 * size_t(mesh.springs[2 * e]);
     const double* b = x + 3 * size_t(mesh.springs[2 * e + 1]);
-    const double stretch = std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
-                                     (b[2] - a[2]) * (b[2] - a[2])) - mesh.rest_lengths[e];
-    elastic_sum += 0.5 * k * stretch * stretch;
+    elastic_sum += spring_energy(spring_of(b[0] - a[0], b[1] - a[1], b[2] - a[2], mesh.rest_lengths[e]), half_k);
   }
   potential += elastic_sum;
   w.elastic_energy = elastic_sum;

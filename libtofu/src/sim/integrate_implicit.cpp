@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "sim/spring_law.h"
 #include "sim/spring_pass.h"
 
 namespace tofu {
@@ -117,11 +118,9 @@ tofu_status integrate_implicit_euler(tofu_world& w) {
     if (!w.spring_alive[e]) continue;
     const size_t a = mesh.springs[2 * e], b = mesh.springs[2 * e + 1];
     const Eigen::Vector3d d(x[3 * b] - x[3 * a], x[3 * b + 1] - x[3 * a + 1], x[3 * b + 2] - x[3 * a + 2]);
-    const double len = d.norm();
-    if (len == 0) continue;
-    const Eigen::Vector3d u = d / len;
-    const Eigen::Matrix3d uu = u * u.transpose();
-    const Eigen::Matrix3d ke = k * (uu + std::max(0.0, 1.0 - mesh.rest_lengths[e] / len) * (Eigen::Matrix3d::Identity() - uu));
+    SpringStiffness stiffness;
+    if (!spring_stiffness(d, mesh.rest_lengths[e], stiffness)) continue;
+    const Eigen::Matrix3d ke = stiffness_block(k, stiffness);
     const Eigen::Vector3d relative = ke * (velocity(a) - velocity(b));
     sv.kv.segment<3>(3 * a) += relative;
     sv.kv.segment<3>(3 * b) -= relative;

@@ -18,7 +18,7 @@ void run_range(Pass& p, size_t first, size_t last) {
 #else
   const size_t done = first;
 #endif
-  springs_scalar<kCut, kEnergy, kForces>(p, done, last);
+  springs<double, kCut, kEnergy, kForces>(p, done, last);
 }
 
 using RangeFn = void (*)(Pass&, size_t, size_t);
@@ -91,8 +91,10 @@ void patch_spring_forces(tofu_world& w) {
   Pass p{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(), nullptr,
          w.spring_alive.data(), w.def.material.spring_k, 0.5 * w.def.material.spring_k, w.spring_force.data()};
   for (uint32_t i : w.moved_nodes)
-    for (uint32_t j = mesh.node_spring_offset[i]; j < mesh.node_spring_offset[i + 1]; ++j)
-      one_spring<false, false, true>(p, mesh.node_spring_slot[j] >> 1);
+    for (uint32_t j = mesh.node_spring_offset[i]; j < mesh.node_spring_offset[i + 1]; ++j) {
+      const size_t e = mesh.node_spring_slot[j] >> 1;
+      springs<double, false, false, true>(p, e, e + 1);
+    }
   w.moved_nodes.clear();
 }
 
@@ -148,10 +150,9 @@ Eigen::Vector3d spring_force_at(const tofu_world& w, uint32_t node) {
     const uint32_t slot = mesh.node_spring_slot[j];
     if (!w.spring_alive[slot >> 1]) continue;
     const uint32_t other = mesh.springs[slot ^ 1];
+    // From this node to the other: F_e at a first end, -F_e at a second.
     const Eigen::Vector3d d = Eigen::Vector3d(x[3 * other], x[3 * other + 1], x[3 * other + 2]) - xi;
-    const double len = d.norm();
-    if (len == 0) continue;
-    f += k * (len - mesh.rest_lengths[slot >> 1]) / len * d;
+    f += spring_scale(spring_of(d[0], d[1], d[2], mesh.rest_lengths[slot >> 1]), k, 1.0) * d;
   }
   return f;
 }

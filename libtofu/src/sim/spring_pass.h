@@ -15,6 +15,7 @@
 // bit, as a full pass at the start of the tick.
 #pragma once
 
+#include "sim/wide.h"
 #include "sim/world.h"
 
 namespace tofu {
@@ -47,43 +48,67 @@ void patch_spring_forces(tofu_world& w);
 // compute eq 5 afresh instead: tests/check_simd.cmake checks both agree.
 bool carry_spring_forces();
 
-// The sums of eq 5 at node i from w.spring_force, in four independent
-// chains (so the vector loop need not wait for each add): plus springs at
-// even and odd row places, minus likewise, the overflow into the even
-// chains; plus = P0 + P1, minus = M0 + M1. The vector loop
-// (integrate_exponential.cpp) adds in exactly this order.
-inline void node_spring_sums(const tofu_world& w, size_t i, double plus[3], double minus[3]) {
-  const double* sf = w.spring_force.data();
-  const SpringGather& gt = w.gather;
-  const uint32_t* row = gt.rows.data() + i * (gt.plus_width + gt.minus_width);
-  const uint32_t* over = gt.overflow.data();
-  const uint32_t o0 = gt.overflow_offset[i], split = gt.overflow_split[i], o1 = gt.overflow_offset[i + 1];
-  double p[2][3] = {{0, 0, 0}, {0, 0, 0}}, q[2][3] = {{0, 0, 0}, {0, 0, 0}};
-  auto add = [sf](double* to, uint32_t e) {  // e: the record's offset, 4 x the spring
-    const double* fe = sf + e;
-    to[0] += fe[0], to[1] += fe[1], to[2] += fe[2];
-  };
-  for (uint32_t j = 0; j < gt.plus_width; ++j) add(p[j & 1], row[j]);
-  for (uint32_t j = o0; j < split; ++j) add(p[0], over[j]);
-  for (uint32_t j = 0; j < gt.minus_width; ++j) add(q[j & 1], row[gt.plus_width + j]);
-  for (uint32_t j = split; j < o1; ++j) add(q[0], over[j]);
-  for (int d = 0; d < 3; ++d) plus[d] = p[0][d] + p[1][d], minus[d] = q[0][d] + q[1][d];
+// What the node sums read (plain pointers, taken once per pass).
+struct SpringRows {
+  const double* force;  // w.spring_force: a record of 4 per spring, then the zero record
+  const uint32_t* rows;  // per node: plus_width, then minus_width record offsets
+  const uint32_t* overflow;
+  const uint32_t* overflow_offset;
+  const uint32_t* overflow_split;
+  uint32_t plus_width, minus_width;
+};
+
+inline SpringRows spring_rows(const tofu_world& w) {
+  const SpringGather& g = w.gather;
+  return {w.spring_force.data(), g.rows.data(), g.overflow.data(), g.overflow_offset.data(),
+          g.overflow_split.data(), g.plus_width, g.minus_width};
 }
 
-// m_i g + the sum of eq 5 at node i: (m g + plus) - minus.
+namespace {
+
+// The sums of eq 5 at node i, over the row type of T (sim/wide.h: three
+// doubles, or one AVX2 register per record), in four independent chains so
+// that the vector adds need not wait for each other: plus springs at even
+// and odd row places, minus likewise, the overflow into the even chains;
+// plus = P0 + P1, minus = M0 + M1.
+template <class T>
+inline void node_spring_sums(const SpringRows& r, size_t i, typename Pack<T>::Row& plus,
+                             typename Pack<T>::Row& minus) {
+  using P = Pack<T>;
+  const uint32_t* row = r.rows + i * (r.plus_width + r.minus_width);
+  const uint32_t* minus_row = row + r.plus_width;
+  const uint32_t o0 = r.overflow_offset[i], split = r.overflow_split[i], o1 = r.overflow_offset[i + 1];
+  typename P::Row p0 = P::row(0, 0, 0), p1 = p0, q0 = p0, q1 = p0;
+  auto record = [&r](uint32_t offset) { return P::load_record(r.force + offset); };
+  uint32_t j = 0;
+  for (; j + 2 <= r.plus_width; j += 2) p0 = p0 + record(row[j]), p1 = p1 + record(row[j + 1]);
+  if (j < r.plus_width) p0 = p0 + record(row[j]);
+  for (uint32_t o = o0; o < split; ++o) p0 = p0 + record(r.overflow[o]);
+  for (j = 0; j + 2 <= r.minus_width; j += 2) q0 = q0 + record(minus_row[j]), q1 = q1 + record(minus_row[j + 1]);
+  if (j < r.minus_width) q0 = q0 + record(minus_row[j]);
+  for (uint32_t o = split; o < o1; ++o) q0 = q0 + record(r.overflow[o]);
+  plus = p0 + p1, minus = q0 + q1;
+}
+
+// m g + the sum of eq 5 at node i (mass m): (m g + plus) - minus.
+template <class T>
+inline typename Pack<T>::Row node_force_row(const SpringRows& r, size_t i, double m, const double g[3]) {
+  typename Pack<T>::Row plus, minus;
+  node_spring_sums<T>(r, i, plus, minus);
+  return (Pack<T>::row(m * g[0], m * g[1], m * g[2]) + plus) - minus;
+}
+
+// m_i g + the sum of eq 5 at node i.
 inline void node_force(const tofu_world& w, size_t i, double f[3]) {
-  const double m = w.masses[i];
-  const double* g = w.def.gravity;
-  double plus[3], minus[3];
-  node_spring_sums(w, i, plus, minus);
-  for (int d = 0; d < 3; ++d) f[d] = (m * g[d] + plus[d]) - minus[d];
+  Pack<double>::store_record(f, node_force_row<double>(spring_rows(w), i, w.masses[i], w.def.gravity));
 }
 
 // The sum of eq 5 at node i alone: plus - minus.
 inline void node_spring_force(const tofu_world& w, size_t i, double f[3]) {
-  double plus[3], minus[3];
-  node_spring_sums(w, i, plus, minus);
-  for (int d = 0; d < 3; ++d) f[d] = plus[d] - minus[d];
+  Triple plus, minus;
+  node_spring_sums<double>(spring_rows(w), i, plus, minus);
+  Pack<double>::store_record(f, plus - minus);
 }
 
+}  // namespace
 }  // namespace tofu

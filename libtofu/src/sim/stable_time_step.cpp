@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "sim/spring_law.h"
 #include "sim/world.h"
 
 namespace tofu {
@@ -42,14 +43,11 @@ void apply_scaled_stiffness(const tofu_world& w, const std::vector<double>& inv_
     if (!w.spring_alive[e]) continue;
     const size_t a = mesh.springs[2 * e], b = mesh.springs[2 * e + 1];
     const Eigen::Vector3d d(x[3 * b] - x[3 * a], x[3 * b + 1] - x[3 * a + 1], x[3 * b + 2] - x[3 * a + 2]);
-    const double len = d.norm();
-    if (len == 0) continue;
-    const Eigen::Vector3d u = d / len;
-    const double geometric = std::max(0.0, 1.0 - mesh.rest_lengths[e] / len);
+    SpringStiffness stiffness;
+    if (!spring_stiffness(d, mesh.rest_lengths[e], stiffness)) continue;
     const Eigen::Vector3d ua = Eigen::Vector3d(&in[3 * a]) * inv_sqrt_m[a];
     const Eigen::Vector3d ub = Eigen::Vector3d(&in[3 * b]) * inv_sqrt_m[b];
-    const Eigen::Vector3d rel = ua - ub;
-    const Eigen::Vector3d f = k * (u * u.dot(rel) + geometric * (rel - u * u.dot(rel)));
+    const Eigen::Vector3d f = stiffness_times(k, stiffness, ua - ub);
     for (int r = 0; r < 3; ++r) {
       out[3 * a + r] += f[r] * inv_sqrt_m[a];
       out[3 * b + r] -= f[r] * inv_sqrt_m[b];

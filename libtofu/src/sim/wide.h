@@ -1,15 +1,68 @@
-// A pack of four doubles with the arithmetic of the element law
-// (sim/solid_law.h), for the translation unit compiled with -mavx2
-// (solid_avx2.cpp): the law then runs on four tets at once and gives the
-// same bits as the scalar double instance.
+// The number types the laws are written over (sim/solid_law.h,
+// sim/spring_law.h) and the passes that run them: double, one lane, in
+// every unit; Wide4, four doubles in an AVX2 register, only in the units
+// compiled with -mavx2 (solid_avx2.cpp, spring_pass_avx2.cpp,
+// integrate_exponential_avx2.cpp). Every operation is the same IEEE
+// operation lane by lane (no fused multiply-add: -ffp-contract=off), so a
+// law or a pass gives the same bits on either.
+//
+// Pack<T> holds what a pass over records needs besides the arithmetic:
+// loads, a compare, a mask, and the pieces across a row. A row is one
+// point's or one spring's (x, y, z): three doubles (Triple) for double, a
+// register (x, y, z, 0) for Wide4.
+//
+// Internal linkage: no function compiled for one instruction set can stand
+// in for another's at link time.
 #pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 #if defined(__AVX2__)
 #include <immintrin.h>
+#endif
 
 namespace tofu {
 namespace {
 
+struct Triple {
+  double x, y, z;
+};
+inline Triple operator+(Triple a, Triple b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Triple operator-(Triple a, Triple b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+
+inline double sqrt_of(double x) { return std::sqrt(x); }
+// x > floor ? x : floor, as the vector max is, so a NaN goes the same way.
+inline double max_of(double x, double floor) { return x > floor ? x : floor; }
+
+template <class T>
+struct Pack;
+
+template <>
+struct Pack<double> {
+  using Row = Triple;
+  static constexpr size_t lanes = 1;
+  static double load(const double* p) { return *p; }
+  static void store(double* p, double v) { *p = v; }
+  static double load_flags(const uint8_t* p) { return double(*p); }  // bytes 0 or 1
+  static Row load_point(const double* p) { return {p[0], p[1], p[2]}; }
+  static Row load_record(const double* p) { return {p[0], p[1], p[2]}; }  // (x, y, z, 0)
+  static Row row(double x, double y, double z) { return {x, y, z}; }
+  static void store_record(double* out, Row r) { out[0] = r.x, out[1] = r.y, out[2] = r.z; }
+  // Bit j set where lane j has a <= b (false for a NaN).
+  static unsigned less_equal(double a, double b) { return a <= b; }
+  // x where the flag is not 0, else +0.
+  static double unless_zero(double flag, double x) { return flag != 0 ? x : 0.0; }
+  // Lane j: (x_j^2 + y_j^2) + z_j^2 of row j.
+  static double squared_norms(const Row r[1]) { return (r[0].x * r[0].x + r[0].y * r[0].y) + r[0].z * r[0].z; }
+  // Records 4j .. 4j + 3 of out: lane j of s times row j, (s x, s y, s z, s 0).
+  static void store_scaled_rows(double* out, double s, const Row r[1]) {
+    out[0] = s * r[0].x, out[1] = s * r[0].y, out[2] = s * r[0].z, out[3] = s * 0.0;
+  }
+};
+
+#if defined(__AVX2__)
 struct Wide4 {
   __m256d v;
   Wide4() = default;
@@ -19,7 +72,50 @@ struct Wide4 {
 inline Wide4 operator+(Wide4 a, Wide4 b) { return _mm256_add_pd(a.v, b.v); }
 inline Wide4 operator-(Wide4 a, Wide4 b) { return _mm256_sub_pd(a.v, b.v); }
 inline Wide4 operator*(Wide4 a, Wide4 b) { return _mm256_mul_pd(a.v, b.v); }
+inline Wide4 operator/(Wide4 a, Wide4 b) { return _mm256_div_pd(a.v, b.v); }
+inline Wide4 sqrt_of(Wide4 x) { return _mm256_sqrt_pd(x.v); }
+inline Wide4 max_of(Wide4 x, Wide4 floor) { return _mm256_max_pd(x.v, floor.v); }
+
+template <>
+struct Pack<Wide4> {
+  using Row = Wide4;  // (x, y, z, 0)
+  static constexpr size_t lanes = 4;
+  static Wide4 load(const double* p) { return _mm256_loadu_pd(p); }
+  static void store(double* p, Wide4 v) { _mm256_storeu_pd(p, v.v); }
+  static Wide4 load_flags(const uint8_t* p) {
+    int packed;
+    __builtin_memcpy(&packed, p, 4);
+    return _mm256_cvtepi32_pd(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(packed)));
+  }
+  // One masked load (gathers are slow on CPUs with the GDS microcode fix).
+  static Row load_point(const double* p) { return _mm256_maskload_pd(p, _mm256_setr_epi64x(-1, -1, -1, 0)); }
+  static Row load_record(const double* p) { return _mm256_load_pd(p); }  // 32-byte aligned
+  static Row row(double x, double y, double z) { return _mm256_setr_pd(x, y, z, 0.0); }
+  static void store_record(double* out, Row r) { _mm256_store_pd(out, r.v); }  // 32-byte aligned
+  static unsigned less_equal(Wide4 a, Wide4 b) {
+    return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)));
+  }
+  static Wide4 unless_zero(Wide4 flag, Wide4 x) {
+    return _mm256_and_pd(_mm256_cmp_pd(flag.v, _mm256_setzero_pd(), _CMP_NEQ_OQ), x.v);
+  }
+  // The squares added pairwise across the rows: (x^2 + y^2) + (z^2 + 0).
+  static Wide4 squared_norms(const Row r[4]) {
+    __m256d sq[4];
+    for (int j = 0; j < 4; ++j) sq[j] = _mm256_mul_pd(r[j].v, r[j].v);
+    const __m256d t01 = _mm256_hadd_pd(sq[0], sq[1]), t23 = _mm256_hadd_pd(sq[2], sq[3]);
+    return _mm256_add_pd(_mm256_permute2f128_pd(t01, t23, 0x20), _mm256_permute2f128_pd(t01, t23, 0x31));
+  }
+  // Each lane of s across its register (in-lane duplicates, then one
+  // cross-lane permute each), times its row; aligned stores.
+  static void store_scaled_rows(double* out, Wide4 s, const Row r[4]) {
+    const __m256d low = _mm256_permute2f128_pd(s.v, s.v, 0x00), high = _mm256_permute2f128_pd(s.v, s.v, 0x11);
+    _mm256_store_pd(out, _mm256_mul_pd(_mm256_permute_pd(low, 0x0), r[0].v));
+    _mm256_store_pd(out + 4, _mm256_mul_pd(_mm256_permute_pd(low, 0xF), r[1].v));
+    _mm256_store_pd(out + 8, _mm256_mul_pd(_mm256_permute_pd(high, 0x0), r[2].v));
+    _mm256_store_pd(out + 12, _mm256_mul_pd(_mm256_permute_pd(high, 0xF), r[3].v));
+  }
+};
+#endif  // __AVX2__
 
 }  // namespace
 }  // namespace tofu
-#endif
