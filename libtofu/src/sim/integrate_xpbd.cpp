@@ -9,6 +9,7 @@
 // damping. Stuck nodes have zero inverse mass.
 #include <cmath>
 
+#include "sim/spring_law.h"
 #include "sim/world.h"
 
 namespace tofu {
@@ -60,10 +61,10 @@ void integrate_xpbd(tofu_world& w) {
       double* xa = x + 3 * a;
       double* xb = x + 3 * b;
       const double dx = xb[0] - xa[0], dy = xb[1] - xa[1], dz = xb[2] - xa[2];
-      const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const Spring<double> spring = spring_of(dx, dy, dz, mesh.rest_lengths[e]);  // C = |d| - l0: the stretch
+      const double len = spring.length;
       if (len == 0) continue;
-      const double c = len - mesh.rest_lengths[e];
-      const double dl = (-c - compliance * lambda[e]) / (wa + wb + compliance);
+      const double dl = (-spring.stretch - compliance * lambda[e]) / (wa + wb + compliance);
       lambda[e] += dl;
       const double nx = dx / len * dl, ny = dy / len * dl, nz = dz / len * dl;
       xa[0] -= wa * nx, xa[1] -= wa * ny, xa[2] -= wa * nz;

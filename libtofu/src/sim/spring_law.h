@@ -5,7 +5,8 @@
 // a Wide4), so the scalar and the AVX2 spring pass run the same source.
 // Every user comes here: the spring pass (sim/spring_kernel.h), the force
 // at one node (spring_force_at), the contacts' local energy, the energy,
-// the implicit integrator's matrix and tofu_world_stable_time_step.
+// the implicit integrator's matrix, XPBD's constraint and
+// tofu_world_stable_time_step.
 #pragma once
 
 #include <Eigen/Core>
