@@ -1,7 +1,7 @@
 // Which vector code the tick may use on this CPU (checked once). Each
-// vector loop has a scalar twin with the same operations in the same order
-// (no fused multiply-add), so the two give the same bits; TOFU_NO_SIMD=1 in
-// the environment forces the scalar loops.
+// vector loop is the same template as its scalar loop (sim/wide.h), with the
+// same operations in the same order (no fused multiply-add), so the two give
+// the same bits; TOFU_NO_SIMD=1 in the environment forces the scalar loops.
 #pragma once
 
 #include <cstddef>
