@@ -13,6 +13,7 @@ set(TOFU_SIM_SOURCES
   src/sim/contact.cpp
   src/sim/energy.cpp
   src/sim/integrate_exponential.cpp
+  src/sim/integrate_exponential_avx2.cpp
   src/sim/integrate_implicit.cpp
   src/sim/integrate_symplectic.cpp
   src/sim/integrate_xpbd.cpp
@@ -73,10 +74,12 @@ target_compile_definitions(tofu PRIVATE TOFU_BUILDING_LIBRARY)
 # vector intrinsics (plain vector arithmetic inside) where the target has FMA,
 # and the scalar loops differently, and the SIMD and scalar paths must agree.
 target_compile_options(tofu PRIVATE -fno-math-errno -ffp-contract=off)
-# The vector loops (the spring pass, the solid's elements) have units of their own, the only ones built
-# with -mavx2 (-mavx512f); the library calls them when the CPU has AVX2 (AVX-512F) (sim/simd.h).
+# The vector loops (the spring pass, the exponential node pass, the solid's elements) have units of
+# their own, the only ones built with -mavx2 (-mavx512f); the library calls them when the CPU has
+# AVX2 (AVX-512F) (sim/simd.h).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set_source_files_properties(src/sim/spring_pass_avx2.cpp src/sim/solid_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(src/sim/spring_pass_avx2.cpp src/sim/integrate_exponential_avx2.cpp
+                              src/sim/solid_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
   # GCC 12 warns inside its own _mm512_insertf64x4 (the undefined upper half it starts from).
   set_source_files_properties(src/sim/solid_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-Wno-maybe-uninitialized")
 endif()

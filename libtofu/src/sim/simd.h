@@ -1,8 +1,9 @@
 // Which vector code the tick may use on this CPU (checked once). Each
-// vector loop has a scalar twin with the same operations in the same order
-// (no fused multiply-add), so the two give the same bits; in a build with
-// TOFU_TEST_HOOKS, TOFU_NO_SIMD=1 in the environment forces the scalar loops
-// and TOFU_NO_AVX512=1 the AVX2 ones (tests/check_simd.cmake).
+// vector loop is the same template as its scalar loop (sim/wide.h), with the
+// same operations in the same order (no fused multiply-add), so the two give
+// the same bits; in a build with TOFU_TEST_HOOKS, TOFU_NO_SIMD=1 in the
+// environment forces the scalar loops and TOFU_NO_AVX512=1 the AVX2 ones
+// (tests/check_simd.cmake).
 #pragma once
 
 #include <cstddef>
