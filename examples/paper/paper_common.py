@@ -39,6 +39,12 @@ def arguments(description):
     return p.parse_args()
 
 
+# A recording's attribute names in format 1 and (since) format 2.
+RECORDING_V1_NAMES = {"material_model": "material.model_name", "total_mass": "material.total_mass",
+                      "density": "material.density", "youngs_modulus": "material.youngs_modulus",
+                      "poisson_ratio": "material.poisson_ratio"}
+
+
 class Run:
     """One scene run: its summary, recording and pictures."""
 
@@ -80,7 +86,11 @@ class Run:
             self.positions = fr["positions"][:]
             self.intact = fr["tet_intact"][:].astype(bool)
             self.attrs = {k: (v.item() if getattr(v, "size", 0) == 1 else v) for k, v in h.attrs.items()}
-        model = self.attrs.get("material_model")
+        # Recording format 1 named the def's attributes without their path.
+        for old, new in RECORDING_V1_NAMES.items():
+            if old in self.attrs and new not in self.attrs:
+                self.attrs[new] = self.attrs[old]
+        model = self.attrs.get("material.model_name")
         model = model.decode() if isinstance(model, bytes) else model
         self.model = model if model in MODEL_LABEL else ("paper" if scene.startswith(PAPER_SCENES) else "solid")
         self.top = float(self.rest[:, 1].max())
@@ -130,9 +140,9 @@ def write_numbers(args, key, values):
 
 def mass_of(run):
     """The object's mass (g): the paper model's total_mass, or the solid's density times the mesh volume."""
-    m = float(run.attrs.get("total_mass", 0) or 0)
+    m = float(run.attrs.get("material.total_mass", 0) or 0)
     if m <= 0:
-        m = float(run.attrs.get("density", 0)) * float(tet_volumes(run.rest, run.tets).sum())
+        m = float(run.attrs.get("material.density", 0)) * float(tet_volumes(run.rest, run.tets).sum())
     return round(m * 1e3, 2)
 
 
@@ -243,6 +253,6 @@ def force_plot(ax, runs, component=1, **kw):
 
 def elastic_of(run):
     """The solid model's E and nu from the recording's attributes (none for the paper model)."""
-    if run.model != "solid" or "youngs_modulus" not in run.attrs:
+    if run.model != "solid" or "material.youngs_modulus" not in run.attrs:
         return {}
-    return {"modulus": float(run.attrs["youngs_modulus"]), "poisson": float(run.attrs["poisson_ratio"])}
+    return {"modulus": float(run.attrs["material.youngs_modulus"]), "poisson": float(run.attrs["material.poisson_ratio"])}

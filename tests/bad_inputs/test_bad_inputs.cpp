@@ -297,7 +297,7 @@ std::string make_generated(const std::string& kind, const std::string& name) {
     }
     if (name == "other_def") {
       const double k = 31;
-      return set_attr(id, "/", "def.material.spring_k", H5T_NATIVE_DOUBLE, &k), out;
+      return set_attr(id, "/", "material.spring_k", H5T_NATIVE_DOUBLE, &k), out;
     }
     if (name == "nan_positions" || name == "inf_velocities") {
       const char* ds = name == "nan_positions" ? "positions" : "velocities";

@@ -6,7 +6,8 @@ add_executable(tofu_scene_tests ${TOFU_SCENE_TESTS})
 target_link_libraries(tofu_scene_tests PRIVATE tofu::tofu GTest::gtest_main tofu_warnings)
 target_compile_definitions(tofu_scene_tests PRIVATE
   TOFU_TEST_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes"
-  TOFU_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+  TOFU_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
+  TOFU_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 if(TARGET tofu_device_simulated)
   add_dependencies(tofu_scene_tests tofu_device_simulated)
   target_compile_definitions(tofu_scene_tests PRIVATE

@@ -449,6 +449,50 @@ TEST(Checkpoint, MismatchedWorldsAreRefusedAndLeftUnchanged) {
   EXPECT_EQ(tofu_world_load(a.get(), nullptr), TOFU_E_INVALID_ARGUMENT);
 }
 
+// data/checkpoint_format2.h5 was written by the format-2 writer (the def
+// as doubles named def.material.spring_k, def.gravity[0] ...): two tets of
+// 1 cm (the nodes below), the paper's def, 60 ticks fallen onto the ground.
+// It still loads, and resumes as the run that was not interrupted.
+void expect_same_state_without_tool(tofu_world* a, tofu_world* b) {
+  const size_t n = tofu_world_node_count(a);
+  EXPECT_EQ(0, std::memcmp(tofu_world_positions(a), tofu_world_positions(b), 3 * n * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(tofu_world_velocities(a), tofu_world_velocities(b), 3 * n * sizeof(double)));
+  tofu_step_report ra{}, rb{};
+  tofu_world_get_report(a, &ra);
+  tofu_world_get_report(b, &rb);
+  EXPECT_EQ(ra.tick, rb.tick);
+  EXPECT_EQ(ra.ground_contact_count, rb.ground_contact_count);
+  EXPECT_EQ(ra.springs_alive, rb.springs_alive);
+  EXPECT_EQ(0, std::memcmp(&ra.potential_energy, &rb.potential_energy, sizeof(double)));
+}
+
+TEST(Checkpoint, Format2FilesStillLoad) {
+  const double nodes[] = {0, 5e-5, 0, 0.01, 5e-5, 0, 0, 5e-5, 0.01, 0, 0.01005, 0, 0.01, 0.01005, 0.01};
+  const uint32_t tets[] = {0, 2, 1, 3, 1, 3, 2, 4};
+  tofu_mesh* raw = nullptr;
+  ASSERT_EQ(tofu_mesh_from_tets(nodes, 5, tets, 2, &raw), TOFU_OK) << tofu_last_error();
+  MeshPtr mesh(raw);
+  WorldPtr straight = world(mesh.get());
+  ASSERT_EQ(tofu_world_step(straight.get(), 60), TOFU_OK);
+  WorldPtr resumed = world(mesh.get());
+  ASSERT_EQ(tofu_world_load(resumed.get(), TOFU_TEST_DATA_DIR "/checkpoint_format2.h5"), TOFU_OK) << tofu_last_error();
+  tofu_step_report r{};
+  tofu_world_get_report(resumed.get(), &r);
+  EXPECT_EQ(r.tick, 60u);
+  EXPECT_EQ(r.ground_contact_count, 3u);
+  expect_same_state_without_tool(straight.get(), resumed.get());
+  ASSERT_EQ(tofu_world_step(straight.get(), 100), TOFU_OK);
+  ASSERT_EQ(tofu_world_step(resumed.get(), 100), TOFU_OK);
+  expect_same_state_without_tool(straight.get(), resumed.get());
+  // Another def is refused under the old names too, naming the field.
+  tofu_world_def def = tofu_world_def_paper();
+  def.gravity[1] = -9.8;
+  WorldPtr other = world(mesh.get(), def);
+  EXPECT_EQ(tofu_world_load(other.get(), TOFU_TEST_DATA_DIR "/checkpoint_format2.h5"), TOFU_E_STATE);
+  EXPECT_NE(std::string(tofu_last_error()).find("saved with gravity[1] = -9.81"), std::string::npos)
+      << tofu_last_error();
+}
+
 #else  // !TOFU_TEST_HAVE_HDF5
 
 TEST(Recording, UnsupportedWithoutHdf5) {

@@ -41,10 +41,19 @@ def main():
     with h5py.File(os.path.join(out, "run.h5"), "r") as f:
         a = f.attrs
         assert a["tofu_format"] in (b"tofu-recording", "tofu-recording"), a["tofu_format"]
-        assert a["format_version"] == 1
+        assert a["format_version"] == 2
         assert a["library_version"] == summary["library_version"]
-        assert a["time_step"] == 0.001 and a["spring_k"] == 30 and a["stretch_limit"] == 1.3
+        # The def under its field paths, as in a checkpoint (docs/scene-format.md, "Attributes").
+        assert a["time_step"] == 0.001 and a["material.spring_k"] == 30 and a["material.stretch_limit"] == 1.3
+        assert a["gravity"].shape == (3,) and list(a["gravity"]) == [0, -9.81, 0]
+        assert a["material.model"] == 0 and a["material.model_name"] in (b"paper", "paper")
+        assert a["integrator"] == 0 and a["integrator_name"] in (b"exponential", "exponential")
+        assert a["features"] == 31 and a["feature_names"] in (b"cutting,friction,ground,energy,render_geometry",
+                                                             "cutting,friction,ground,energy,render_geometry")
         assert a["frame_rate"] == 50
+        units = json.loads(a["attribute_units"])
+        assert units["material.spring_k"] == "N/m" and units["gravity"] == "m/s^2" and units["frame_rate"] == "1/s"
+        assert units["time_step"] == "s" and units["material.total_mass"] == "kg"
         n, s, t = summary["mesh"]["nodes"], summary["mesh"]["springs"], summary["mesh"]["tets"]
         assert f["mesh/rest_positions"].shape == (n, 3)
         assert f["mesh/springs"].shape == (s, 2) and f["mesh/tets"].shape == (t, 4)

@@ -78,9 +78,10 @@ with h5py.File(h5, "r") as f:
     check(f["mesh/rest_positions"].attrs.get("units") in (b"m", "m"), "mesh/rest_positions in m")
     a = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
     expected = {"paper": "exponential", "solid": "symplectic_euler"}  # each model's integrator (docs/material.md)
-    check(a.get("material_model") in expected and a.get("integrator_name") == expected[a.get("material_model")] and
+    check(a.get("material.model_name") in expected and
+          a.get("integrator_name") == expected[a.get("material.model_name")] and
           "cutting" in a.get("feature_names", ""), "model, integrator and features stored by name: %s, %s, %s" %
-          (a.get("material_model"), a.get("integrator_name"), a.get("feature_names")))
+          (a.get("material.model_name"), a.get("integrator_name"), a.get("feature_names")))
     stored = json.loads(f["metadata/scene_json"][()])
     check(stored["name"] == "viewers check" and stored["motion"]["depth"] == 0.025,
           "the scene's JSON is stored in /metadata/scene_json")

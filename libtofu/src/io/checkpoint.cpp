@@ -2,11 +2,14 @@
 // file, read back bit for bit, so a resumed run equals the uninterrupted
 // one. Reads and writes the members of struct tofu_world (sim/world.h).
 //
-// Layout (format_version 2; version 1, without /guard and /implicit_dv, is
-// still read: its guard ledger then starts afresh and the warm start at 0):
+// Layout (format_version 3; 2 and 1 are still read: 2 named the def's
+// attributes def.material.spring_k, def.gravity[0] ...; 1 had no /guard and
+// /implicit_dv, its guard ledger then starts afresh and the warm start at 0):
 //   /   attributes: tofu_format = "tofu-checkpoint", format_version,
 //       library_version, node/spring/tet counts, mesh_fingerprint, the
-//       world def (checked on load), force_history_count/head
+//       world def under the names recordings use (io/def_attributes.h:
+//       material.spring_k, gravity (3 values), ..., checked on load),
+//       force_history_count/head
 //   /positions (n,3) /velocities (n,3) /spring_alive (s) /hold (n)
 //   /force_history (window,3)
 //   /contacts/{node, body, hold, anchor (c,3), normal (c,3), slide_force (c,3)}
@@ -28,6 +31,7 @@
 #include <memory>
 #include <string>
 
+#include "io/def_attributes.h"
 #include "io/h5.h"
 #include "io/h5_image.h"
 #include "io/h5_isolate.h"
@@ -43,7 +47,7 @@ double* implicit_warm_start(ImplicitSolver& s, size_t* size);  // integrate_impl
 
 namespace {
 
-constexpr uint32_t kFormatVersion = 2;
+constexpr uint32_t kFormatVersion = 3;
 constexpr const char* kFormat = "tofu-checkpoint";
 
 uint64_t mesh_fingerprint(const tofu_mesh& m) {
@@ -56,42 +60,6 @@ uint64_t mesh_fingerprint(const tofu_mesh& m) {
   mix(m.springs.data(), m.springs.size() * sizeof(uint32_t));
   mix(m.tets.data(), m.tets.size() * sizeof(uint32_t));
   return h;
-}
-
-// The def's fields as (name, value) pairs, written as attributes and
-// compared on load.
-struct DefField {
-  const char* name;
-  double value;
-  bool solid = false;  // a field of the solid model: absent from a paper model's older checkpoint
-};
-std::vector<DefField> def_fields(const tofu_world_def& d) {
-  return {{"def.material.total_mass", d.material.total_mass},
-          {"def.material.spring_k", d.material.spring_k},
-          {"def.material.damping_alpha", d.material.damping_alpha},
-          {"def.material.stretch_limit", d.material.stretch_limit},
-          {"def.material.friction_static", d.material.friction_static},
-          {"def.material.friction_dynamic", d.material.friction_dynamic},
-          {"def.material.model", double(d.material.model), true},
-          {"def.material.density", d.material.density, true},
-          {"def.material.youngs_modulus", d.material.youngs_modulus, true},
-          {"def.material.poisson_ratio", d.material.poisson_ratio, true},
-          {"def.material.viscosity", d.material.viscosity, true},
-          {"def.material.fracture_strain", d.material.fracture_strain, true},
-          {"def.material.crush_strain", d.material.crush_strain, true},
-          {"def.material.absolute_damping", d.material.absolute_damping, true},
-          {"def.material.fracture_length", d.material.fracture_length, true},
-          {"def.time_step", d.time_step},
-          {"def.substeps", double(d.substeps)},
-          {"def.integrator", double(d.integrator)},
-          {"def.gravity[0]", d.gravity[0]},
-          {"def.gravity[1]", d.gravity[1]},
-          {"def.gravity[2]", d.gravity[2]},
-          {"def.ground_height", d.ground_height},
-          {"def.force_filter_window", double(d.force_filter_window)},
-          {"def.features", double(d.features)},
-          {"def.solver_iterations", double(d.solver_iterations)},
-          {"def.solver_tolerance", d.solver_tolerance}};
 }
 
 void write_pose(hid_t g, const char* prefix, const tofu::Pose& p) {
@@ -131,7 +99,7 @@ void write_checkpoint(const tofu_world& w, const char* path) {
   write_attr<uint64_t>(root, "spring_count", m.spring_count());
   write_attr<uint64_t>(root, "tet_count", m.tet_count());
   write_attr<uint64_t>(root, "mesh_fingerprint", mesh_fingerprint(m));
-  for (const DefField& d : def_fields(w.def)) write_attr<double>(root, d.name, d.value);
+  tofu::h5::write_def_attributes(root, w.def, {});
   write_attr<uint32_t>(root, "force_history_count", w.force_history_count);
   write_attr<uint32_t>(root, "force_history_head", w.force_history_head);
 
@@ -210,6 +178,34 @@ void write_checkpoint(const tofu_world& w, const char* path) {
 
 bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || a == b; }
 
+// The def the file was saved with must be this world's, field by field.
+// Formats 1 and 2 stored each value as a double under its legacy name, and
+// a paper model's format 1 none of the solid model's fields (read as 0,
+// that model's values for them).
+void check_def(hid_t root, uint32_t version, const tofu_world_def& def, const std::string& p) {
+  for (const tofu::h5::DefAttribute& a : tofu::h5::def_attributes(def)) {
+    double saved[3] = {0, 0, 0};
+    if (version >= 3 && a.integer) {
+      saved[0] = double(tofu::h5::read_attr<int64_t>(root, a.name, p));
+    } else if (version >= 3) {
+      tofu::h5::read_attr<double>(root, a.name, saved, a.count, p);
+    } else {
+      for (unsigned k = 0; k < a.count; ++k) {
+        const std::string name = tofu::h5::legacy_checkpoint_name(a, k);
+        if (!(a.solid && H5Aexists(root, name.c_str()) <= 0))
+          saved[k] = tofu::h5::read_attr<double>(root, name.c_str(), p);
+      }
+    }
+    for (unsigned k = 0; k < a.count; ++k) {
+      if (same(saved[k], a.value[k])) continue;
+      const std::string field = a.count > 1 ? std::string(a.name) + "[" + std::to_string(k) + "]" : a.name;
+      char b[256];
+      std::snprintf(b, sizeof b, ": saved with %s = %.17g, this world has %.17g", field.c_str(), saved[k], a.value[k]);
+      raise(TOFU_E_STATE, p + b);
+    }
+  }
+}
+
 // Reads and checks the whole image, then changes the world: run twice, in
 // the isolated child (on its copy of the world) and then for real.
 void read_checkpoint_image(tofu_world& w, const tofu::h5::Image& image) {
@@ -221,8 +217,8 @@ void read_checkpoint_image(tofu_world& w, const tofu::h5::Image& image) {
   if (tofu::h5::read_attr_string(root, "tofu_format", p) != kFormat)
     raise(TOFU_E_PARSE, p + ": not a libtofu checkpoint (tofu_format is not \"" + kFormat + "\")");
   const uint32_t version = read_attr<uint32_t>(root, "format_version", p);
-  if (version != 1 && version != kFormatVersion)
-    raise(TOFU_E_PARSE, p + ": checkpoint format version " + std::to_string(version) + ", this library reads 1 and " +
+  if (version < 1 || version > kFormatVersion)
+    raise(TOFU_E_PARSE, p + ": checkpoint format version " + std::to_string(version) + ", this library reads 1 to " +
                             std::to_string(kFormatVersion));
   const tofu_mesh& m = *w.mesh;
   const uint64_t n = m.node_count(), s = m.spring_count();
@@ -230,16 +226,7 @@ void read_checkpoint_image(tofu_world& w, const tofu::h5::Image& image) {
       read_attr<uint64_t>(root, "tet_count", p) != m.tet_count() ||
       read_attr<uint64_t>(root, "mesh_fingerprint", p) != mesh_fingerprint(m))
     raise(TOFU_E_STATE, p + ": saved from another mesh (counts or rest positions differ from this world's)");
-  for (const DefField& d : def_fields(w.def)) {
-    // A checkpoint without the solid model's fields was written by the
-    // paper's model, whose values for them are 0.
-    const double saved = d.solid && H5Aexists(root, d.name) <= 0 ? 0.0 : read_attr<double>(root, d.name, p);
-    if (!same(saved, d.value)) {
-      char b[256];
-      std::snprintf(b, sizeof b, ": saved with %s = %.17g, this world has %.17g", d.name + 4, saved, d.value);
-      raise(TOFU_E_STATE, p + b);
-    }
-  }
+  check_def(root, version, w.def, p);
   const uint32_t window = w.def.force_filter_window;
   const uint32_t fh_count = read_attr<uint32_t>(root, "force_history_count", p);
   const uint32_t fh_head = read_attr<uint32_t>(root, "force_history_head", p);

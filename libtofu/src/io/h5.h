@@ -83,6 +83,7 @@ template <> inline hid_t native<uint32_t>() { return H5T_NATIVE_UINT32; }
 template <> inline hid_t native<uint64_t>() { return H5T_NATIVE_UINT64; }
 template <> inline hid_t native<uint8_t>() { return H5T_NATIVE_UINT8; }
 template <> inline hid_t native<int32_t>() { return H5T_NATIVE_INT32; }
+template <> inline hid_t native<int64_t>() { return H5T_NATIVE_INT64; }
 
 // On-disk types: little-endian, fixed size.
 template <class T> hid_t stored();
@@ -91,6 +92,7 @@ template <> inline hid_t stored<uint32_t>() { return H5T_STD_U32LE; }
 template <> inline hid_t stored<uint64_t>() { return H5T_STD_U64LE; }
 template <> inline hid_t stored<uint8_t>() { return H5T_STD_U8LE; }
 template <> inline hid_t stored<int32_t>() { return H5T_STD_I32LE; }
+template <> inline hid_t stored<int64_t>() { return H5T_STD_I64LE; }
 
 // ---- attributes
 template <class T>

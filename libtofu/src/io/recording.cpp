@@ -2,12 +2,14 @@
 // a chosen rate into chunked, extendable, compressed datasets, flushed every
 // few frames; an XDMF sidecar for ParaView. And the reader.
 //
-// Layout (format_version 1):
+// Layout (format_version 2):
 //   /                 attributes: tofu_format = "tofu-recording", format_version,
-//                     library_version, time_step, substeps, integrator,
-//                     total_mass, spring_k, damping_alpha, stretch_limit,
-//                     friction_static, friction_dynamic, gravity[3],
-//                     ground_height, force_filter_window, features, frame_rate
+//                     library_version, frame_rate, and the world def as in
+//                     checkpoints (io/def_attributes.h: material.spring_k,
+//                     time_step, gravity (3 values), integrator and
+//                     integrator_name, features and feature_names,
+//                     material.model and material.model_name, ...;
+//                     attribute_units: their units as JSON)
 //   /mesh/rest_positions (n, 3) f64   /mesh/springs (s, 2) u32
 //   /mesh/rest_lengths (s) f64        /mesh/tets (t, 4) u32
 //   /mesh/surface_flags (n) u8
@@ -19,9 +21,7 @@
 //          tet_cut_edges (F, t) u8 (cut springs among a tet's 6 edges)
 //          tet_intact (F, t) u8 (1: none cut)  tool_axis (F, 2, 3) (the
 //          tool's tip and a point 5 cm up its axis, for drawing)
-//   every dataset with a physical quantity has a "units" attribute; the
-//   root has "units" (those of its attributes), material_model,
-//   integrator_name and feature_names as words beside the numbers;
+//   every dataset with a physical quantity has a "units" attribute;
 //   /metadata/<name>: texts set by tofu_recording_set_text (a scene's JSON)
 //   /xdmf/<field>/<frame>: virtual datasets, one frame of a /frames series
 //   each (no copy), for the XDMF sidecar: meshio and VTK's XDMF readers
@@ -36,6 +36,7 @@
 #include <memory>
 #include <string>
 
+#include "io/def_attributes.h"
 #include "io/h5.h"
 #include "io/h5_image.h"
 #include "io/h5_isolate.h"
@@ -47,7 +48,9 @@ using tofu::h5::raise;
 
 namespace {
 
-constexpr uint32_t kFormatVersion = 1;
+// 2: the def's attributes named as in checkpoints (io/def_attributes.h);
+// 1 named them spring_k, gravity, material_model. Both are read.
+constexpr uint32_t kFormatVersion = 2;
 constexpr const char* kFormat = "tofu-recording";
 
 // One extendable dataset of frames: (F, inner...) with F unlimited.
@@ -104,28 +107,6 @@ void set_units(hid_t where, const char* name, const char* units) {
   set_units(d.get(), units);
 }
 
-const char* integrator_name(int32_t i) {
-  switch (i) {
-    case TOFU_INTEGRATOR_EXPONENTIAL: return "exponential";
-    case TOFU_INTEGRATOR_SYMPLECTIC_EULER: return "symplectic_euler";
-    case TOFU_INTEGRATOR_IMPLICIT_EULER: return "implicit_euler";
-    case TOFU_INTEGRATOR_XPBD: return "xpbd";
-    default: return "unknown";
-  }
-}
-
-std::string feature_names(uint32_t f) {
-  const std::pair<uint32_t, const char*> bits[] = {{TOFU_FEATURE_CUTTING, "cutting"},
-                                                   {TOFU_FEATURE_FRICTION, "friction"},
-                                                   {TOFU_FEATURE_GROUND, "ground"},
-                                                   {TOFU_FEATURE_ENERGY, "energy"},
-                                                   {TOFU_FEATURE_RENDER_GEOMETRY, "render_geometry"}};
-  std::string out;
-  for (const auto& [bit, name] : bits)
-    if (f & bit) out += (out.empty() ? "" : ",") + std::string(name);
-  return out;
-}
-
 // A virtual dataset: frame k of the series `src` (F, inner...) as a dataset
 // of shape inner (or `shape` when given), in the same file, no copy.
 void virtual_frame(hid_t group, const std::string& name, const Series& src, hsize_t k, hsize_t frames,
@@ -149,41 +130,8 @@ void write_parameters(hid_t root, const tofu_world_def& d, double rate) {
   tofu::h5::write_attr_string(root, "tofu_format", kFormat);
   write_attr<uint32_t>(root, "format_version", kFormatVersion);
   write_attr<uint32_t>(root, "library_version", tofu_version());
-  write_attr<double>(root, "time_step", d.time_step);
-  write_attr<uint32_t>(root, "substeps", d.substeps);
-  write_attr<uint32_t>(root, "integrator", uint32_t(d.integrator));
-  write_attr<double>(root, "total_mass", d.material.total_mass);
-  write_attr<double>(root, "spring_k", d.material.spring_k);
-  write_attr<double>(root, "damping_alpha", d.material.damping_alpha);
-  write_attr<double>(root, "stretch_limit", d.material.stretch_limit);
-  write_attr<double>(root, "friction_static", d.material.friction_static);
-  write_attr<double>(root, "friction_dynamic", d.material.friction_dynamic);
-  write_attr<double>(root, "gravity", d.gravity, 3);
-  write_attr<double>(root, "ground_height", d.ground_height);
-  write_attr<uint32_t>(root, "force_filter_window", d.force_filter_window);
-  write_attr<uint32_t>(root, "features", d.features);
   write_attr<double>(root, "frame_rate", rate);
-  // Words beside the numbers, and the solid model's parameters.
-  tofu::h5::write_attr_string(root, "integrator_name", integrator_name(int32_t(d.integrator)));
-  tofu::h5::write_attr_string(root, "feature_names", feature_names(d.features));
-  const int32_t model = d.material.model;
-  tofu::h5::write_attr_string(root, "material_model", model == TOFU_MODEL_PAPER  ? "paper"
-                                                      : model == TOFU_MODEL_SOLID ? "solid"
-                                                                                  : "unknown");
-  write_attr<int32_t>(root, "material_model_id", model);
-  write_attr<double>(root, "density", d.material.density);
-  write_attr<double>(root, "youngs_modulus", d.material.youngs_modulus);
-  write_attr<double>(root, "poisson_ratio", d.material.poisson_ratio);
-  write_attr<double>(root, "viscosity", d.material.viscosity);
-  write_attr<double>(root, "fracture_strain", d.material.fracture_strain);
-  write_attr<double>(root, "crush_strain", d.material.crush_strain);
-  write_attr<double>(root, "absolute_damping", d.material.absolute_damping);
-  write_attr<double>(root, "fracture_length", d.material.fracture_length);
-  tofu::h5::write_attr_string(
-      root, "units",
-      "SI. time_step s, total_mass kg, spring_k N/m, damping_alpha 1/s, gravity m/s^2, ground_height m, "
-      "frame_rate frames/s, density kg/m^3, youngs_modulus Pa, viscosity Pa s, absolute_damping 1/s, fracture_length m; "
-      "stretch_limit, friction_*, poisson_ratio and the strains have none. Datasets: their own units attribute.");
+  tofu::h5::write_def_attributes(root, d, {{"frame_rate", "1/s"}});
 }
 
 }  // namespace
@@ -530,8 +478,8 @@ void open_reader(tofu_recording_reader& r) {
   if (tofu::h5::read_attr_string(root, "tofu_format", p) != kFormat)
     raise(TOFU_E_PARSE, p + ": not a libtofu recording (tofu_format is not \"" + kFormat + "\")");
   const uint32_t version = tofu::h5::read_attr<uint32_t>(root, "format_version", p);
-  if (version != kFormatVersion)
-    raise(TOFU_E_PARSE, p + ": recording format version " + std::to_string(version) + ", this library reads " +
+  if (version != 1 && version != kFormatVersion)
+    raise(TOFU_E_PARSE, p + ": recording format version " + std::to_string(version) + ", this library reads 1 and " +
                             std::to_string(kFormatVersion));
   tofu_recording_info& i = r.info;
   i = tofu_recording_info{};
