@@ -13,6 +13,7 @@ packages=(
   libbullet-dev                 # bench/: the peer engine (Bullet soft bodies)
   libhdf5-dev                   # recordings and checkpoints (TOFU_WITH_HDF5)
   libosmesa6-dev libpng-dev     # off-screen pictures (TOFU_WITH_OSMESA)
+  libgif-dev                    # scene movies, animated GIF (TOFU_WITH_GIF)
   python3-h5py python3-matplotlib python3-numpy   # tests reading recordings, paper figures
   python3-venv python3-dev      # the Python binding (bindings/python), built by pip in build/venv
   swig mono-mcs mono-runtime    # the C# binding (TOFU_WITH_SWIG), tested with Mono

@@ -1,15 +1,18 @@
-// An animated GIF written frame by frame (outputs.movie of a scene,
-// docs/scene-format.md): each frame with its own 256-colour palette by
-// median cut, LZW per GIF89a, looping. Every write is checked; close checks
-// the flush and the close.
+// An animated GIF written frame by frame through giflib (outputs.movie of a
+// scene, docs/scene-format.md): each frame with its own 256-colour palette
+// (giflib's median cut), only the rectangle that changed since the last
+// frame stored, looping. Every write is checked; close checks the flush and
+// the close. Without giflib (TOFU_WITH_GIF off or libgif-dev missing), open
+// returns TOFU_E_UNSUPPORTED (src/unsupported/gif.cpp).
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <string>
 #include <vector>
 
 #include "tofu/tofu.h"
+
+struct GifFileType;
 
 namespace tofu::scene {
 
@@ -25,16 +28,11 @@ class GifWriter {
   uint64_t frames() const { return frames_; }
 
  private:
-  void put(const void* data, size_t n);
-  void lzw(const std::vector<uint8_t>& indices);
-
-  std::FILE* f_ = nullptr;
+  GifFileType* gif_ = nullptr;
   std::string path_;
   uint32_t width_ = 0, height_ = 0, delay_ = 10;
   uint64_t frames_ = 0;
-  bool failed_ = false;
-  std::vector<uint8_t> indices_;
-  std::vector<uint16_t> table_;  // 4096 x 256: code of (prefix, byte), 0 = none
+  std::vector<uint8_t> previous_;  // the last frame's RGBA: what a viewer shows now
 };
 
 }  // namespace tofu::scene

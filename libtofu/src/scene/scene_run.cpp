@@ -174,9 +174,14 @@ class Run {
         if ((st = make_parent(f)) != TOFU_OK) return context(st, "outputs.movie");
         movie_ = std::make_unique<GifWriter>();
         const uint32_t delay = uint32_t(std::lround(100.0 / s_.movie.playback_fps));
-        if ((st = movie_->open(f, s_.movie.render.width, s_.movie.render.height, std::max<uint32_t>(delay, 2))) !=
-            TOFU_OK)
+        st = movie_->open(f, s_.movie.render.width, s_.movie.render.height, std::max<uint32_t>(delay, 2));
+        if (st == TOFU_E_UNSUPPORTED && def_.skip_unsupported_outputs) {  // built without giflib
+          movie_.reset();
+          movie_renderer_.reset();
+          sum_.pictures_skipped = 1;
+        } else if (st != TOFU_OK) {
           return context(st, "outputs.movie");
+        }
       }
     }
     if (s_.summary_file.size() && (st = make_parent(out_path(s_.summary_file))) != TOFU_OK)
