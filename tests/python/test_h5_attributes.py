@@ -26,7 +26,7 @@ def def_attributes(f):
     """The def's attributes of a file: those attribute_units names, the words and the unitless ones."""
     return {k: v for k, v in f.attrs.items() if k not in
             ("tofu_format", "format_version", "library_version", "frame_rate", "node_count", "spring_count",
-             "tet_count", "mesh_fingerprint", "force_history_count", "force_history_head")}
+             "tet_count", "mesh_fingerprint", "force_history_count", "force_history_head", "attribute_units")}
 
 
 @pytest.fixture(scope="module")

@@ -145,6 +145,40 @@ check(all(int(r_[2]) == 2 and r_[9] == "1" for r_ in tool) and tool and
       abs(float(tool[-1][4]) - (tool_position[-1][1] + 0.05)) < 1e-9,
       "VTK: the tool is its own block, its axis from the tip, with force_filtered")
 
+# examples/paraview/color_by_cut_edges.py, the docs' ParaView script, here
+# under plain VTK (its paraview_shim.py; pvbatch is not installed: Debian's
+# paraview package is 717 MB). The last step shows the torn tets in the warm
+# end of "Cool to Warm" (>= 5 of 6 edges cut: red), the first none.
+SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "paraview",
+                      "color_by_cut_edges.py")
+try:
+    from PIL import Image
+except ImportError:
+    Image = None
+pictures = {}
+for name, more in (("last", []), ("first", ["--time", "0"])):
+    png = os.path.join(WORK, "cut_edges_%s.png" % name)
+    p = subprocess.run([sys.executable, SCRIPT, xmf, png] + more, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    err = p.stderr.decode().strip()
+    check(p.returncode == 0 and err == "" and os.path.exists(png),
+          "ParaView script (VTK shim), %s step: ran, not one line on stderr%s" % (name, (": " + err[:200]) if err else ""))
+    if Image is not None and os.path.exists(png):
+        pictures[name] = np.asarray(Image.open(png).convert("RGB")).astype(int)
+if Image is None:
+    check(False, "PIL (Pillow, in the project venv) reads the ParaView script's pictures")
+elif len(pictures) == 2:
+    def count(a):
+        a = a[:, : int(0.85 * a.shape[1])]  # the scalar bar on the right is left out
+        r, g, b = a[..., 0], a[..., 1], a[..., 2]
+        return int(((r > 120) & (g < 90) & (b < 90)).sum()), int(((b > r + 60) & (b > g + 40)).sum())
+    (red0, blue0), (red1, blue1) = count(pictures["first"]), count(pictures["last"])
+    check(pictures["last"].shape == (600, 800, 3), "ParaView script: an 800 x 600 picture")
+    check(red0 == 0 and blue0 > 20000, "ParaView script: at t = 0 every tet in the intact colour (%d blue px, %d red)" %
+          (blue0, red0))
+    check(red1 > 50 and expect_cut[-1].max() >= 5,
+          "ParaView script: at the last step torn tets in red (%d px; at most %d of 6 edges cut)" %
+          (red1, expect_cut[-1].max()))
+
 size = os.path.getsize(xmf)
 print("note  %s: %d bytes for %d frames" % (os.path.basename(xmf), size, frames))
 print("%d failed" % len(failures))
