@@ -90,6 +90,20 @@ tofu_status GifWriter::add(const uint8_t* rgba) {
   if (GifQuantizeBuffer(r.w, r.h, &colours, red.data(), green.data(), blue.data(), index.data(), palette) ==
       GIF_ERROR)
     return fail(TOFU_E_OUT_OF_MEMORY, "cannot quantize a frame of %s", path_.c_str());
+  // giflib gives each palette entry the unweighted mean of its 5-bit colours,
+  // shifted back (3.5 too dark a channel on average): the mean of the pixels
+  // it stands for instead.
+  uint64_t sum[256][3] = {}, count[256] = {};
+  for (size_t i = 0; i < n; ++i) {
+    const GifByteType k = index[i];
+    sum[k][0] += red[i], sum[k][1] += green[i], sum[k][2] += blue[i], ++count[k];
+  }
+  for (int k = 0; k < 256; ++k)
+    if (count[k] > 0) {
+      palette[k].Red = GifByteType((sum[k][0] + count[k] / 2) / count[k]);
+      palette[k].Green = GifByteType((sum[k][1] + count[k] / 2) / count[k]);
+      palette[k].Blue = GifByteType((sum[k][2] + count[k] / 2) / count[k]);
+    }
   ColorMapObject* map = GifMakeMapObject(256, palette);
   if (!map) return fail(TOFU_E_OUT_OF_MEMORY, "cannot make a GIF palette");
   GraphicsControlBlock control{};
