@@ -193,8 +193,10 @@ int main(int argc, char** argv) {
            (unsigned long long)sum.csv_rows, (unsigned long long)sum.frames_recorded,
            (unsigned long long)sum.pictures_written, (unsigned long long)sum.movie_frames);
   if (sum.recording_skipped) printf("  note       no recording: this libtofu was built without HDF5\n");
-  if (sum.pictures_skipped)
-    printf("  note       no pictures or movie: this libtofu was built without OSMesa (the movie: or giflib)\n");
+  if (sum.pictures_skipped && sum.pictures_written > 0) /* the renderer is there: giflib is not */
+    printf("  note       no movie: this libtofu was built without giflib\n");
+  else if (sum.pictures_skipped)
+    printf("  note       no pictures: this libtofu was built without OSMesa\n");
   if (sum.checkpoint_skipped) printf("  note       no checkpoint: this libtofu was built without HDF5\n");
   tofu_scene_destroy(scene);
   return rc;
