@@ -36,10 +36,10 @@
 #include <memory>
 #include <string>
 
-#include "io/def_attributes.h"
 #include "io/h5.h"
 #include "io/h5_image.h"
 #include "io/h5_isolate.h"
+#include "io/def_attributes.h"
 #include "sim/world.h"
 #include "tofu/tofu_io.h"
 
