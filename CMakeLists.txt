@@ -17,6 +17,7 @@ option(TOFU_BUILD_FUZZ "libFuzzer targets (clang); instruments the whole build w
 option(TOFU_WITH_SCENE "JSON scene files and tofu-run (nlohmann-json)" ON)
 option(TOFU_WITH_HDF5 "HDF5 recordings and checkpoints (libhdf5)" ON)
 option(TOFU_WITH_OSMESA "Off-screen pictures (OSMesa + libpng)" ON)
+option(TOFU_WITH_GIF "Scene movies as animated GIF (giflib)" ON)
 # Switches that only tests flip (environment variables read by the library:
 # the scalar loops, a fresh spring pass every tick, a crashing HDF5 check).
 # The Makefile's builds turn them on; an install or a wheel leaves them out.
@@ -78,6 +79,14 @@ if(TOFU_WITH_OSMESA AND PkgConfig_FOUND)
 endif()
 add_feature_info(TOFU_WITH_OSMESA TOFU_HAVE_OSMESA "off-screen pictures (OSMesa + libpng)")
 add_feature_info(TOFU_TEST_HOOKS TOFU_TEST_HOOKS "test-only switches in the library")
+set(TOFU_HAVE_GIF OFF)
+if(TOFU_WITH_GIF)
+  find_package(GIF 5 QUIET)
+  if(GIF_FOUND)
+    set(TOFU_HAVE_GIF ON)
+  endif()
+endif()
+add_feature_info(TOFU_WITH_GIF TOFU_HAVE_GIF "scene movies as animated GIF (giflib)")
 
 # The fuzz build instruments everything, the library included.
 if(TOFU_BUILD_FUZZ)

@@ -40,6 +40,7 @@ set(TOFU_DEVICE_SOURCES
 if(TOFU_HAVE_HDF5)
   set(TOFU_IO_SOURCES
     src/io/checkpoint.cpp
+    src/io/def_attributes.cpp
     src/io/defaults.cpp
     src/io/h5_image.cpp
     src/io/h5_isolate.cpp
@@ -53,7 +54,12 @@ else()
   set(TOFU_RENDER_SOURCES src/render/defaults.cpp src/unsupported/render.cpp)
 endif()
 if(TOFU_HAVE_SCENE)
-  set(TOFU_SCENE_SOURCES src/scene/gif.cpp src/scene/scene_parse.cpp src/scene/scene_run.cpp)
+  set(TOFU_SCENE_SOURCES src/scene/scene_parse.cpp src/scene/scene_run.cpp)
+  if(TOFU_HAVE_GIF)  # the movie's writer, else a stub that says what to install
+    list(APPEND TOFU_SCENE_SOURCES src/scene/gif.cpp)
+  else()
+    list(APPEND TOFU_SCENE_SOURCES src/unsupported/gif.cpp)
+  endif()
 else()
   set(TOFU_SCENE_SOURCES src/unsupported/scene.cpp)
 endif()
@@ -118,6 +124,9 @@ endif()
 if(TOFU_HAVE_OSMESA)
   target_link_libraries(tofu PRIVATE PkgConfig::OSMESA PNG::PNG)
   target_compile_definitions(tofu PRIVATE TOFU_HAVE_OSMESA=1)
+endif()
+if(TOFU_HAVE_SCENE AND TOFU_HAVE_GIF)
+  target_link_libraries(tofu PRIVATE GIF::GIF)
 endif()
 if(TOFU_HAVE_CCD)
   target_link_libraries(tofu PRIVATE PkgConfig::CCD)
