@@ -48,10 +48,7 @@ struct Wander {
   }
 };
 
-uint64_t run_press(const tofu_mesh* mesh, tofu_integrator integrator, uint32_t ticks, uint32_t threads = 1) {
-  tofu_world_def def = tofu_world_def_paper();
-  def.integrator = integrator;
-  def.threads = threads;
+uint64_t run_press(const tofu_mesh* mesh, tofu_world_def def, uint32_t ticks) {
   WorldPtr w = make_world(mesh, def);
   const tofu_tool_def stick = tofu_tool_round_stick();
   EXPECT_EQ(tofu_world_set_tool(w.get(), &stick), TOFU_OK);
@@ -67,6 +64,13 @@ uint64_t run_press(const tofu_mesh* mesh, tofu_integrator integrator, uint32_t t
   h = fnv1a(h, r.tool_force, sizeof r.tool_force);
   h = fnv1a(h, &r.kinetic_energy, sizeof r.kinetic_energy);
   return fnv1a(h, &r.potential_energy, sizeof r.potential_energy);
+}
+
+uint64_t run_press(const tofu_mesh* mesh, tofu_integrator integrator, uint32_t ticks, uint32_t threads = 1) {
+  tofu_world_def def = tofu_world_def_paper();
+  def.integrator = integrator;
+  def.threads = threads;
+  return run_press(mesh, def, ticks);
 }
 
 TEST(Determinism, SameSceneGivesBitIdenticalStates) {
@@ -165,3 +169,24 @@ TEST(Soak, RandomToolMotionStaysFiniteBoundedAndAllocationFree) {
 }
 
 }  // namespace
+
+// The solid model's element passes on a large mesh run in fixed chunks of
+// tets that the threads share out, each summed into the nodes in chunk
+// order (sim/solid.h): the 6 cm cube (41,472 tets: 5 chunks) gives the
+// same bits on 1, 2 and 3 threads.
+TEST(Determinism, AnyThreadCountGivesTheSameBitsOnTheSolidModel) {
+  tofu_mesh_def mdef = tofu_mesh_def_default();
+  mdef.size[0] = mdef.size[1] = mdef.size[2] = 0.06;
+  MeshPtr mesh = build_mesh(mdef);
+  tofu_mesh_info info{};
+  info.struct_size = sizeof info;
+  tofu_mesh_get_info(mesh.get(), &info);
+  ASSERT_GE(info.tet_count, 2 * 8192u);
+  tofu_world_def def = tofu_world_def_default();
+  def.threads = 1;
+  const uint64_t one = run_press(mesh.get(), def, 60);
+  def.threads = 2;
+  EXPECT_EQ(run_press(mesh.get(), def, 60), one);
+  def.threads = 3;
+  EXPECT_EQ(run_press(mesh.get(), def, 60), one);
+}

@@ -249,9 +249,9 @@ typedef struct tofu_world_def {
   /* Threads the tick's spring and node passes may run on, the caller's
      among them (0 or 1: the caller's alone; at most 64). A world uses at
      most one thread per 16,384 springs (fewer would cost more than they
-     save; docs/performance.md). The results are the same, bit for bit, for
-     any number. The solid model runs on the calling thread alone
-     (docs/material.md). */
+     save; docs/performance.md), and in the solid model at most one per
+     8,192 tets (its element passes run in chunks of that many). The
+     results are the same, bit for bit, for any number. */
   uint32_t threads;
 } tofu_world_def;
 

@@ -38,6 +38,58 @@ void solid_pass_scalar(SolidPass& p, size_t first, size_t last) {
   }
 }
 
+// Tets [first, last) (first a multiple of 8) into p.out: the widest
+// vector loop the CPU has, then the narrower ones, then the scalar loop.
+void pass_tets(SolidPass& p, size_t first, size_t last) {
+  size_t done = first;
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+  if (use_avx512()) done = solid_pass_avx512(p, done, last);
+  if (use_avx2()) done = solid_pass_avx2(p, done, last);
+#endif
+  solid_pass_scalar(p, done, last);
+}
+
+// A pass of a large mesh in its fixed chunks (SolidState::chunks): each
+// part of the worker pool runs whole chunks into their own sums, then sums
+// a share of the nodes over the chunks, in chunk order. Neither depends on
+// the number of parts, so neither do the bits.
+struct ChunkJob {
+  const SolidState* s;
+  const SolidPass* base;
+  double* out;
+  size_t nodes;
+};
+
+void run_chunks(void* context, unsigned part, unsigned parts) {
+  const ChunkJob& job = *static_cast<const ChunkJob*>(context);
+  auto& chunks = job.s->chunks;  // scratch
+  for (size_t c = chunks.size() * part / parts; c < chunks.size() * (part + 1) / parts; ++c) {
+    SolidChunk& chunk = chunks[c];
+    double* sums = job.s->chunk_sums.data() + chunk.sums;
+    std::fill(sums, sums + 3 * size_t(chunk.last_node + 1 - chunk.first_node), 0.0);
+    SolidPass p = *job.base;
+    p.out = sums - 3 * size_t(chunk.first_node);  // indexed by node
+    p.energy = 0;
+    pass_tets(p, chunk.first_tet, chunk.last_tet);
+    chunk.energy = p.energy;
+  }
+}
+
+void sum_chunks(void* context, unsigned part, unsigned parts) {
+  const ChunkJob& job = *static_cast<const ChunkJob*>(context);
+  const auto& chunks = job.s->chunks;
+  const double* sums = job.s->chunk_sums.data();
+  for (size_t i = job.nodes * part / parts; i < job.nodes * (part + 1) / parts; ++i) {
+    double f[3] = {0, 0, 0};
+    for (const SolidChunk& c : chunks) {
+      if (i < c.first_node || i > c.last_node) continue;
+      const double* at = sums + c.sums + 3 * (i - c.first_node);
+      f[0] += at[0], f[1] += at[1], f[2] += at[2];
+    }
+    job.out[3 * i] = f[0], job.out[3 * i + 1] = f[1], job.out[3 * i + 2] = f[2];
+  }
+}
+
 // The element forces of the intact tets at positions x (and velocities v,
 // may be null) summed per node into out (3n); returns the elastic energy
 // with `energy` (else 0).
@@ -47,18 +99,27 @@ double accumulate(const tofu_world& w, const double* x, const double* v, bool el
   const SolidState& s = *w.solid;
   if (!intact_current)
     for (size_t t = 0; t < mesh.tet_count(); ++t) s.intact[t] = intact(mesh, w.spring_alive.data(), t);
-  std::fill(out, out + 3 * mesh.node_count(), 0.0);
-  SolidPass p{mesh.tets.data(), s.intact.data(), s.rest_shape.data(),
-              s.rest_volume.data(), x, v, out, s.law.mu, s.law.lambda, s.law.eta, elastic, elastic && energy,
-              v != nullptr && s.law.eta > 0};
-  const size_t tets = mesh.tet_count();
-  size_t done = 0;
-#if defined(TOFU_HAVE_AVX2_KERNEL)
-  if (use_avx512()) done = solid_pass_avx512(p, done, tets);
-  if (use_avx2()) done = solid_pass_avx2(p, done, tets);
-#endif
-  solid_pass_scalar(p, done, tets);
-  if (!elastic) return p.energy;
+  const SolidPass base{mesh.tets.data(), s.intact.data(), s.rest_shape.data(),
+                       s.rest_volume.data(), x, v, out, s.law.mu, s.law.lambda, s.law.eta, elastic, elastic && energy,
+                       v != nullptr && s.law.eta > 0};
+  double total = 0;
+  if (s.chunks.size() == 1) {
+    std::fill(out, out + 3 * mesh.node_count(), 0.0);
+    SolidPass p = base;
+    pass_tets(p, 0, mesh.tet_count());
+    total = p.energy;
+  } else {
+    ChunkJob job{&s, &base, out, mesh.node_count()};
+    if (w.pool) {
+      w.pool->run(run_chunks, &job);
+      w.pool->run(sum_chunks, &job);
+    } else {
+      run_chunks(&job, 0, 1);
+      sum_chunks(&job, 0, 1);
+    }
+    for (const SolidChunk& c : s.chunks) total += c.energy;  // in chunk order
+  }
+  if (!elastic) return total;
   // The residual springs, in list order.
   const double k_per_length = s.residual_stiffness_per_length;
   for (uint32_t e : s.residual) {
@@ -70,9 +131,9 @@ double accumulate(const tofu_world& w, const double* x, const double* v, bool el
     const double scale = len > 0 ? k * stretch / len : 0.0;
     out[a] += scale * dx, out[a + 1] += scale * dy, out[a + 2] += scale * dz;
     out[b] -= scale * dx, out[b + 1] -= scale * dy, out[b + 2] -= scale * dz;
-    if (energy) p.energy += 0.5 * k * stretch * stretch;
+    if (energy) total += 0.5 * k * stretch * stretch;
   }
-  return p.energy;
+  return total;
 }
 
 // Whether alive spring e has no intact tet.
@@ -98,7 +159,8 @@ size_t SolidState::memory_bytes() const {
          (rest_shape.capacity() + rest_volume.capacity() + force.capacity() + stretch_limit2.capacity() +
           crush_limit2.capacity()) * sizeof(double) +
          (spring_tet_offset.capacity() + spring_tets.capacity() + residual.capacity()) * sizeof(uint32_t) +
-         is_residual.capacity() + intact.capacity();
+         is_residual.capacity() + intact.capacity() +
+         chunks.capacity() * sizeof(SolidChunk) + chunk_sums.capacity() * sizeof(double);
 }
 
 void create_solid(tofu_world& w) {
@@ -122,6 +184,23 @@ void create_solid(tofu_world& w) {
   }
   s->force.assign(3 * mesh.node_count(), 0.0);
   s->intact.assign(8 * ((tets + 7) / 8), 0);
+  // A large mesh's passes run in fixed chunks of tets (whole packs of
+  // eight), each summing into the range of nodes its tets touch.
+  const size_t chunk_count = std::max<size_t>(1, tets / kTetsPerChunk);
+  size_t sums = 0;
+  for (size_t c = 0; c < chunk_count; ++c) {
+    SolidChunk chunk;
+    chunk.first_tet = c == 0 ? 0 : 8 * (tets * c / chunk_count / 8);
+    chunk.last_tet = c + 1 == chunk_count ? tets : 8 * (tets * (c + 1) / chunk_count / 8);
+    chunk.first_node = UINT32_MAX, chunk.last_node = 0;
+    for (size_t k = 4 * chunk.first_tet; k < 4 * chunk.last_tet; ++k)
+      chunk.first_node = std::min(chunk.first_node, mesh.tets[k]), chunk.last_node = std::max(chunk.last_node, mesh.tets[k]);
+    if (chunk.first_node > chunk.last_node) chunk.first_node = chunk.last_node = 0;
+    chunk.sums = sums;
+    sums += 3 * size_t(chunk.last_node + 1 - chunk.first_node);
+    s->chunks.push_back(chunk);
+  }
+  if (chunk_count > 1) s->chunk_sums.assign(sums, 0.0);
   // The tets of each spring (CSR), for the residual springs.
   const size_t springs = mesh.spring_count();
   s->spring_tet_offset.assign(springs + 1, 0);

@@ -66,6 +66,21 @@ struct SolidPass {
 size_t solid_pass_avx2(SolidPass& p, size_t first, size_t last);    // solid_avx2.cpp
 size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last);  // solid_avx512.cpp
 
+// A mesh of more than 2 kTetsPerChunk tets runs its element passes in
+// chunks of about this many, which the worker pool shares out
+// (tofu_world_def.threads); a smaller one in one pass, as one chunk.
+constexpr size_t kTetsPerChunk = 8192;
+
+// Tets [first_tet, last_tet), touching nodes first_node .. last_node, whose
+// forces a pass sums into chunk_sums from `sums` on (3 per node of the
+// range), with the elastic energy of its intact tets.
+struct SolidChunk {
+  size_t first_tet = 0, last_tet = 0;
+  uint32_t first_node = 0, last_node = 0;
+  size_t sums = 0;
+  double energy = 0;
+};
+
 // Per-world state of the solid model; only that model allocates it.
 struct SolidState {
   SolidLaw law;
@@ -81,6 +96,9 @@ struct SolidState {
   // remakes it first but the substeps', which follow a pass within the same
   // tick (no edge breaks in between), so mutable like the passes' scratch.
   mutable std::vector<uint8_t> intact;
+  // The passes' chunks and their sums (scratch: mutable).
+  mutable std::vector<SolidChunk> chunks;
+  mutable std::vector<double> chunk_sums;
   std::vector<uint32_t> spring_tet_offset, spring_tets;  // the tets of each spring (CSR)
   // The residual springs: alive edges of no intact tet (derived from
   // spring_alive: refresh_residual_springs remakes the list after a rollback

@@ -178,15 +178,18 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   w->damping.resize(n);
   w->hold.assign(n, tofu::kFree);
   if (tofu_status st = compute_masses_and_damping(*w); st != TOFU_OK) return st;
+  // A thread pays for itself only with enough work to share: at most one
+  // per kSpringsPerThread springs, or per chunk of the solid's tets
+  // (documented with tofu_world_def.threads).
+  size_t threads = 1;
   if (solid) {
     tofu::create_solid(*w);
+    threads = std::min<size_t>(def->threads, w->mesh->tet_count() / tofu::kTetsPerChunk);
   } else {
     tofu::build_spring_gather(*w);
-    // A thread pays for itself only with enough springs to share: at most
-    // one per kSpringsPerThread (documented with tofu_world_def.threads).
-    const size_t threads = std::min<size_t>(def->threads, s / tofu::kSpringsPerThread);
-    if (threads > 1) w->pool = std::make_unique<tofu::WorkerPool>(unsigned(threads));
+    threads = std::min<size_t>(def->threads, s / tofu::kSpringsPerThread);
   }
+  if (threads > 1) w->pool = std::make_unique<tofu::WorkerPool>(unsigned(threads));
   // substeps 0: as many as the integrator's stable step needs, with a
   // margin for the stiffening of a deformed state (0.8 of it).
   const bool explicit_integrator = def->integrator == TOFU_INTEGRATOR_EXPONENTIAL ||
