@@ -1,5 +1,5 @@
-// The tick guard: a tick that goes non-finite, or gains far more energy
-// than the tool, the ground and gravity put in, is refused with
+// The tick guard: a tick that goes non-finite, flies apart, or gains far
+// more energy than the tool, the ground and gravity put in, is refused with
 // TOFU_E_UNSTABLE, and the world is exactly as it was before that tick.
 #include <cmath>
 #include <cstring>
@@ -29,6 +29,11 @@ State state_of(const tofu_world* w, const tofu_mesh* m) {
           std::vector<double>(tofu_world_velocities(w), tofu_world_velocities(w) + n3),
           std::vector<uint8_t>(tofu_world_spring_alive(w), tofu_world_spring_alive(w) + info.spring_count),
           report_of(w)};
+}
+
+std::vector<double> positions_of(const tofu_world* w) {
+  const double* x = tofu_world_positions(w);
+  return std::vector<double>(x, x + 3 * tofu_world_node_count(w));
 }
 
 void expect_same(const State& a, const State& b) {
@@ -82,6 +87,11 @@ TEST(TickGuard, NonFiniteTickIsRefusedAndRolledBack) {
   def.material.damping_alpha = 0;  // (damping this stiff would freeze every node)
   def.features &= ~uint32_t(TOFU_FEATURE_ENERGY);  // only the finiteness test
   WorldPtr w = make_world(mesh.get(), def);
+  // A node 1 km out: eq 5 overflows in the first tick, before the state
+  // could fly apart by steps (the kinematic test would refuse that first).
+  std::vector<double> x = positions_of(w.get());
+  x[0] += 1e3;
+  ASSERT_EQ(tofu_world_set_state(w.get(), x.data(), nullptr), TOFU_OK);
   State before;
   ASSERT_EQ(run_until_refused(w.get(), mesh.get(), &before, 100), TOFU_E_UNSTABLE);
   EXPECT_NE(std::strstr(tofu_last_error(), "non-finite"), nullptr) << tofu_last_error();
@@ -101,6 +111,62 @@ TEST(TickGuard, NonFiniteTickIsRefusedWithTheEnergyOnToo) {
   expect_same(state_of(w.get(), mesh.get()), before);
   for (double x : before.x) ASSERT_TRUE(std::isfinite(x));
   for (double v : before.v) ASSERT_TRUE(std::isfinite(v));
+}
+
+// XPBD on stiff, undamped springs (k 3e5, alpha 0, tau 0.1 ms): the stick
+// comes down at 1 m/s, then is teleported into the cube's middle. XPBD's
+// energy may grow with what the contacts put in (no budget holds it), and
+// before the kinematic test every tick was accepted while the nodes flew
+// past 10 m at up to 1.8 km/s. Now a tick is refused, and rolled back
+// exactly, before anything leaves the object's neighbourhood; with the
+// energy feature off too.
+TEST(TickGuard, XpbdRunawayAfterATeleportIsRefusedAndRolledBack) {
+  MeshPtr mesh = build_mesh(tofu_mesh_def_default());
+  for (bool energy : {true, false}) {
+    SCOPED_TRACE(energy ? "energy on" : "energy off");
+    tofu_world_def def = tofu_world_def_paper();
+    def.integrator = TOFU_INTEGRATOR_XPBD;
+    def.material.spring_k = 3e5;
+    def.material.damping_alpha = 0;
+    def.time_step = 1e-4;
+    if (!energy) def.features &= ~uint32_t(TOFU_FEATURE_ENERGY);
+    WorldPtr w = make_world(mesh.get(), def);
+    const tofu_tool_def stick = tofu_tool_round_stick();
+    ASSERT_EQ(tofu_world_set_tool(w.get(), &stick), TOFU_OK);
+    State before;
+    tofu_status s = TOFU_OK;
+    int t = 0;
+    for (; t < 400 && s == TOFU_OK; ++t) {
+      const double pos[3] = {0, t < 20 ? 0.035 - 1e-4 * t : 0.015, 0};  // 1 m/s, then into the middle
+      ASSERT_EQ(tofu_world_set_tool_pose(w.get(), pos, nullptr), TOFU_OK);
+      before = state_of(w.get(), mesh.get());
+      s = tofu_world_step(w.get(), 1);
+      for (double x : positions_of(w.get())) ASSERT_LT(std::abs(x), 1.0) << "tick " << t;
+    }
+    ASSERT_EQ(s, TOFU_E_UNSTABLE) << "every one of " << t << " ticks accepted";
+    EXPECT_GT(t, 20);  // not before the teleport
+    EXPECT_NE(std::strstr(tofu_last_error(), "flies apart"), nullptr) << tofu_last_error();
+    expect_same(state_of(w.get(), mesh.get()), before);
+    EXPECT_EQ(tofu_world_step(w.get(), 1), TOFU_E_UNSTABLE);  // the same tick again, refused the same way
+    expect_same(state_of(w.get(), mesh.get()), before);
+  }
+}
+
+// The kinematic test counts how the free nodes' velocities spread, not how
+// fast they go: a block falling with no ground under it for 2 s at tau
+// 10 ms (20 m/s, 20 cm a tick: ten times its size) is never refused.
+TEST(TickGuard, FreeFallIsNeverRefused) {
+  MeshPtr mesh = small_block();
+  for (tofu_integrator integrator : {TOFU_INTEGRATOR_IMPLICIT_EULER, TOFU_INTEGRATOR_XPBD}) {
+    tofu_world_def def = tofu_world_def_paper();
+    def.integrator = integrator;
+    def.material.damping_alpha = 0;  // eq 2's damping of absolute velocity would stop the fall
+    def.time_step = 0.01;
+    def.features &= ~uint32_t(TOFU_FEATURE_GROUND);
+    WorldPtr w = make_world(mesh.get(), def);
+    ASSERT_EQ(tofu_world_step(w.get(), 200), TOFU_OK) << tofu_last_error();
+    EXPECT_LT(tofu_world_velocities(w.get())[1], -19.0);
+  }
 }
 
 TEST(TickGuard, PaperPressIsNeverRefused) {

@@ -10,8 +10,9 @@
 //                                                    the solid model: cut_solid, then its
 //                                                    element pass at the final positions)
 //   5. the reaction force on the tool, eqs 6-7      (reaction.cpp)
-// A tick that goes non-finite, or gains energy nothing put in (check_energy
-// below), is rejected and rolled back whole: TOFU_E_UNSTABLE.
+// A tick that goes non-finite, flies apart (check_flying_off below, every
+// integrator), or gains energy nothing put in (check_energy) is rejected and
+// rolled back whole: TOFU_E_UNSTABLE.
 #include <cmath>
 
 #include "core/error.h"
@@ -82,6 +83,46 @@ long first_non_finite(const std::vector<double>& a) {
   for (size_t i = 0; i < a.size(); ++i)
     if (!std::isfinite(a[i])) return long(i);
   return -1;
+}
+
+// The guard's kinematic test, for every integrator and with or without
+// TOFU_FEATURE_ENERGY: the free nodes' velocities, spread over a box whose
+// diagonal times tau exceeds the object's size, would move parts of it apart
+// by more than its whole size in one tick. No contact, spring or element of
+// the model throws material so fast (the paper's stick at 10 m/s spreads
+// them over about 20 m/s; the bound is 52 m/s for the 3 cm cube at 1 ms),
+// but an integrator that runs away does while every value is still finite,
+// and XPBD's energy may grow with what a contact puts in (check_energy
+// cannot hold it to a budget). Held nodes move with their body and do not
+// count; the spread, not the speed, so that falling or being carried is
+// never refused.
+tofu_status check_flying_off(const tofu_world& w, uint64_t tick) {
+  const size_t n = w.hold.size();
+  const double* v = w.velocities.data();
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  size_t lo_at[3] = {0, 0, 0}, hi_at[3] = {0, 0, 0};
+  bool any = false;
+  for (size_t i = 0; i < n; ++i) {
+    if (w.hold[i] != kFree) continue;
+    for (int d = 0; d < 3; ++d) {
+      const double c = v[3 * i + d];
+      if (!any || c < lo[d]) lo[d] = c, lo_at[d] = i;
+      if (!any || c > hi[d]) hi[d] = c, hi_at[d] = i;
+    }
+    any = true;
+  }
+  const double spread = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                  (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  if (spread * w.def.time_step <= w.object_size) return TOFU_OK;
+  int axis = 0;
+  for (int d = 1; d < 3; ++d)
+    if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
+  return fail(TOFU_E_UNSTABLE, "tick %llu rejected and rolled back: the state flies apart: the free nodes' velocities "
+              "spread over %g m/s (node %zu at %g m/s and node %zu at %g m/s along %c), which would move parts of "
+              "the object apart by %g m in one tick of %g s, more than its size %g m: the integration ran away "
+              "(shorten time_step, soften the material or add damping)",
+              (unsigned long long)tick, spread, hi_at[axis], hi[axis], lo_at[axis], lo[axis], "XYZ"[axis],
+              spread * w.def.time_step, w.def.time_step, w.object_size);
 }
 
 // The guard's energy test. A stable tick loses energy to damping, friction
@@ -187,13 +228,13 @@ tofu_status tick(tofu_world& w) {
                   w.def.time_step);
     }
   }
-  if (energy) {
-    if (tofu_status s = check_energy(w, report_before, elastic_before); s != TOFU_OK) {
-      restore(w, w.before_tick, tool_from);
-      w.report = report_before;
-      w.elastic_energy = elastic_before;
-      return s;
-    }
+  tofu_status guard = check_flying_off(w, report_before.tick + 1);
+  if (guard == TOFU_OK && energy) guard = check_energy(w, report_before, elastic_before);
+  if (guard != TOFU_OK) {
+    restore(w, w.before_tick, tool_from);
+    w.report = report_before;
+    w.elastic_energy = elastic_before;
+    return guard;
   }
 
   tofu_step_report& r = w.report;

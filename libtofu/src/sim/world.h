@@ -147,6 +147,10 @@ struct tofu_world {
   double elastic_energy = 0;  // of the live springs at the end of the last tick, J
   double energy_budget = 0;   // kinetic + elastic at creation/set_state + all put in since, J
   double energy_floor = 0;    // gains below this never count: 1e-6 (M |g| L + k L^2), J
+  // The object's size: the diagonal of its rest positions' bounding box, m.
+  // Parts of it moving apart by more than this in one tick have flown off
+  // (the tick guard's kinematic test, tick.cpp).
+  double object_size = 0;
 
   // The visible surface's buffers (sim/visible_surface.cpp), made by the
   // first tofu_world_surface call, only with TOFU_FEATURE_RENDER_GEOMETRY.

@@ -16,6 +16,16 @@ bool finite_positive(double v) { return std::isfinite(v) && v > 0; }
 constexpr uint32_t kMaxSubsteps = 100000;
 
 // kg: total_mass, or density times the mesh's volume.
+// The diagonal of the rest positions' bounding box, m.
+double rest_diagonal(const tofu_mesh& mesh) {
+  double lo[3], hi[3];
+  for (int d = 0; d < 3; ++d) lo[d] = hi[d] = mesh.rest_positions.empty() ? 0.0 : mesh.rest_positions[d];
+  for (size_t k = 0; k < mesh.rest_positions.size(); ++k)
+    lo[k % 3] = std::min(lo[k % 3], mesh.rest_positions[k]), hi[k % 3] = std::max(hi[k % 3], mesh.rest_positions[k]);
+  return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
 double object_mass(const tofu_world& w) {
   const tofu_material& m = w.def.material;
   return m.total_mass > 0 ? m.total_mass : m.density * w.mesh->volume;
@@ -227,6 +237,7 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
     }
   }
   w->force_history.assign(3 * size_t(def->force_filter_window), 0.0);
+  w->object_size = rest_diagonal(*mesh);
   // Every node may be held at once: reserving that keeps the tick free of
   // allocation (and the rollback copy the same size).
   w->contacts.reserve(n);
