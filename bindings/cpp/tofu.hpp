@@ -286,6 +286,9 @@ class World {
     return p;
   }
   void step(uint32_t ticks = 1) { check(tofu_world_step(h(), ticks)); }
+  // Another thread may call this while step() runs: it throws Error with
+  // TOFU_E_CANCELLED between two ticks (tofu_world_cancel).
+  void cancel() { check(tofu_world_cancel(h())); }
   tofu_step_report report() const {
     tofu_step_report r{};
     r.struct_size = sizeof r;

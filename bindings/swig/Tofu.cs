@@ -231,6 +231,8 @@ namespace Tofu
             TofuNative.tofu_world_set_tool_pose(H, position, orientation);
         }
         public void Step(uint ticks = 1) { TofuNative.tofu_world_step(H, ticks); }
+        /// <summary>Another thread may call this during Step: Step then throws (TOFU_E_CANCELLED) between two ticks.</summary>
+        public void Cancel() { TofuNative.tofu_world_cancel(H); }
         public Report Report
         {
             get { var r = new tofu_step_report(); TofuNative.tofu_world_get_report(H, r); return new Report(r); }

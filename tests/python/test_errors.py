@@ -90,6 +90,7 @@ def test_every_status_has_a_class():
         -1: libtofu.InvalidArgument, -2: libtofu.OutOfMemory, -3: libtofu.TofuIOError,
         -4: libtofu.ParseError, -5: libtofu.Unsupported, -6: libtofu.Unstable,
         -7: libtofu.DeviceError, -8: libtofu.PluginError, -9: libtofu.StateError, -10: libtofu.InternalError,
+        -11: libtofu.Cancelled,
     }
     from libtofu._errors import _error_class
 

@@ -99,6 +99,29 @@ def test_ctrl_c_interrupts_a_long_step(cube):
     world.step(1)  # still usable
 
 
+def test_cancel_from_another_thread_stops_a_long_step(cube):
+    # World.cancel() (tofu_world_cancel) stops the step between two ticks,
+    # whenever it comes: the ticks done are whole, the same bits as a world
+    # stepped that many in one go.
+    import numpy as np
+
+    world = libtofu.World(cube, model="paper")
+    timer = threading.Timer(0.2, world.cancel)
+    timer.start()
+    with pytest.raises(libtofu.Cancelled) as info:
+        world.step(2**40)
+    timer.join()
+    done = world.report.tick
+    assert done < 2**40
+    assert f"cancelled after {done} of {2**40} ticks" in info.value.message
+    straight = libtofu.World(cube, model="paper")
+    straight.step(done)
+    assert np.array_equal(world.positions, straight.positions)
+    assert np.array_equal(world.velocities, straight.velocities)
+    world.step(1)  # the request was taken: the world steps on
+    assert world.report.tick == done + 1
+
+
 def test_worker_threads_give_the_same_state():
     """World(threads=2) shares the tick with a worker thread: same bits as one."""
     import numpy as np

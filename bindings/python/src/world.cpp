@@ -121,11 +121,16 @@ void step_world(World& w, uint64_t ticks) {
   // Chunks of ticks without the GIL, doubling while a chunk takes under
   // 2 ms, so Ctrl-C (checked between chunks) answers within ~10 ms and the
   // GIL round trip costs nothing next to the ticks.
+  // World.cancel() from another thread stops the chunk in progress between
+  // two of its ticks (tofu_world_cancel).
   uint64_t done = 0, chunk = 1;
   while (done < ticks) {
     const uint32_t n = uint32_t(std::min<uint64_t>({chunk, ticks - done, UINT32_MAX}));
     tofu_status s;
     std::string msg;
+    tofu_step_report before{}, after{};
+    before.struct_size = after.struct_size = sizeof before;
+    tofu_world_get_report(w.world, &before);
     const auto t0 = std::chrono::steady_clock::now();
     {
       py::gil_scoped_release nogil;
@@ -133,6 +138,11 @@ void step_world(World& w, uint64_t ticks) {
       if (s != TOFU_OK) msg = last_error();
     }
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (s == TOFU_E_CANCELLED) {
+      tofu_world_get_report(w.world, &after);
+      fail(s, "World.step cancelled after " + std::to_string(done + (after.tick - before.tick)) + " of " +
+                  std::to_string(ticks) + " ticks (World.cancel)");
+    }
     if (s != TOFU_OK) fail(s, msg);
     done += n;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -469,8 +479,14 @@ void bind_world(py::module_& m) {
       .def(
           "step", [](World& w, py::object ticks) { step_world(w, count(ticks, "ticks")); }, "ticks"_a = 1,
           "Advance `ticks` (an integer >= 0) fixed ticks of time_step. Releases the GIL while\n"
-          "it runs and answers Ctrl-C (KeyboardInterrupt) between chunks of ticks; on an\n"
-          "error the ticks before the failing one stay done.")
+          "it runs and answers Ctrl-C (KeyboardInterrupt) between chunks of ticks, and\n"
+          "World.cancel() from another thread between two ticks (Cancelled); on an error\n"
+          "the ticks before the failing one stay done.")
+      .def(
+          "cancel", [](World& w) { check(tofu_world_cancel(w.world)); },
+          "Stop a step running on another thread: it raises Cancelled between two ticks, the\n"
+          "ticks before them done. Made while no step runs, it cancels the next step before\n"
+          "its first tick. The one method another thread may call during a step.")
       .def_property_readonly(
           "report",
           [](World& w) {

@@ -43,7 +43,8 @@ typedef enum tofu_status {
   TOFU_E_DEVICE = -7,           /* a haptic device reported a fault        */
   TOFU_E_PLUGIN = -8,           /* a device plugin could not be loaded     */
   TOFU_E_STATE = -9,            /* the call is not valid in this state     */
-  TOFU_E_INTERNAL = -10         /* a fault of the library itself (a bug)   */
+  TOFU_E_INTERNAL = -10,        /* a fault of the library itself (a bug)   */
+  TOFU_E_CANCELLED = -11        /* stopped early by tofu_world_cancel      */
 } tofu_status;
 
 /* MAJOR*10000 + MINOR*100 + PATCH of the library actually loaded. */
@@ -287,8 +288,18 @@ TOFU_API tofu_status tofu_world_set_tool_pose(tofu_world* world, const double po
                                               const double orientation[4]);
 TOFU_API tofu_status tofu_world_get_tool_pose(const tofu_world* world, double position[3],
                                               double orientation[4]);
-/* Advance `ticks` fixed ticks of tau. */
+/* Advance `ticks` fixed ticks of tau. On a failure the ticks before the
+   failing one stay done (report.tick counts them). */
 TOFU_API tofu_status tofu_world_step(tofu_world* world, uint32_t ticks);
+/* Ask tofu_world_step to stop: it checks before every tick, and once asked
+   returns TOFU_E_CANCELLED there ("cancelled after K of N ticks"), the
+   ticks before it done and whole, none half done. The request stays until
+   a tofu_world_step takes it: one made while no step runs cancels the next
+   step (even one of 0 ticks) before its first tick. The only call that may
+   be made on a world while another thread steps it; it sets an atomic
+   flag and nothing else, so a signal handler may make it too (on a
+   world that is not NULL). */
+TOFU_API tofu_status tofu_world_cancel(tofu_world* world);
 TOFU_API tofu_status tofu_world_get_report(const tofu_world* world, tofu_step_report* out);
 TOFU_API tofu_status tofu_world_get_def(const tofu_world* world, tofu_world_def* out);
 TOFU_API const tofu_mesh* tofu_world_mesh(const tofu_world* world);

@@ -15,6 +15,7 @@ extern "C" const char* tofu_status_string(tofu_status s) {
     case TOFU_E_PLUGIN: return "TOFU_E_PLUGIN";
     case TOFU_E_STATE: return "TOFU_E_STATE";
     case TOFU_E_INTERNAL: return "TOFU_E_INTERNAL";
+    case TOFU_E_CANCELLED: return "TOFU_E_CANCELLED";
   }
   return "TOFU_E_UNKNOWN";
 }

@@ -3,6 +3,7 @@
 // integrate_*, reaction, energy; tick.cpp runs them in order.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -138,6 +139,10 @@ struct tofu_world {
   std::vector<double> force_history;  // 3 * window, ring
   uint32_t force_history_count = 0;
   uint32_t force_history_head = 0;
+
+  // Set by tofu_world_cancel (any thread, a signal handler), taken by the
+  // next check between ticks of tofu_world_step.
+  std::atomic<bool> cancel_requested{false};
 
   tofu_step_report report{};
   tofu::Snapshot before_tick;  // for the rollback of a rejected tick

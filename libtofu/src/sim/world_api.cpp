@@ -335,11 +335,21 @@ extern "C" tofu_status tofu_world_get_tool_pose(const tofu_world* w, double posi
 extern "C" tofu_status tofu_world_step(tofu_world* w, uint32_t ticks) {
   if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
   TOFU_GUARD_BEGIN
-  for (uint32_t t = 0; t < ticks; ++t) {
+  for (uint32_t t = 0;; ++t) {
+    if (w->cancel_requested.load(std::memory_order_relaxed) && w->cancel_requested.exchange(false))
+      return tofu::fail(TOFU_E_CANCELLED, "tofu_world_step cancelled after %u of %u ticks (tofu_world_cancel)", t,
+                        ticks);
+    if (t == ticks) return TOFU_OK;
     if (tofu_status s = tofu::tick(*w); s != TOFU_OK) return s;
   }
-  return TOFU_OK;
   TOFU_GUARD_END
+}
+
+extern "C" tofu_status tofu_world_cancel(tofu_world* w) {
+  static_assert(std::atomic<bool>::is_always_lock_free, "a signal handler may cancel");
+  if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  w->cancel_requested.store(true);
+  return TOFU_OK;
 }
 
 extern "C" tofu_status tofu_world_get_report(const tofu_world* w, tofu_step_report* out) {

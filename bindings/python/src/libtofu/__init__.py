@@ -17,6 +17,7 @@ the library's sentence. See docs/python.md.
 """
 
 from ._errors import (
+    Cancelled,
     DeviceError,
     FrozenError,
     InternalError,
@@ -116,6 +117,7 @@ __all__ = [
     "PluginError",
     "StateError",
     "InternalError",
+    "Cancelled",
     "FrozenError",
     "OutOfRange",
 ]

@@ -370,6 +370,8 @@ class World:
     def tool_pose(self) -> Tuple[Vec3, Quat]: ...
     def step(self, ticks: int = 1) -> None:
         """Advance `ticks` ticks; releases the GIL, answers Ctrl-C between chunks of ticks."""
+    def cancel(self) -> None:
+        """Stop a step running on another thread between two ticks (it raises Cancelled)."""
     @property
     def report(self) -> Report: ...
     @property

@@ -22,6 +22,7 @@ __all__ = [
     "PluginError",
     "StateError",
     "InternalError",
+    "Cancelled",
     "FrozenError",
     "OutOfRange",
 ]
@@ -119,6 +120,13 @@ class InternalError(TofuError):
     status_name = "TOFU_E_INTERNAL"
 
 
+class Cancelled(TofuError):
+    """A step stopped early by ``World.cancel()`` (TOFU_E_CANCELLED); the ticks before it stay done."""
+
+    status = -11
+    status_name = "TOFU_E_CANCELLED"
+
+
 class FrozenError(InvalidArgument, AttributeError):
     """An attribute of a frozen object was set, e.g. ``world.material.spring_k = 50``
     (a Material is frozen: make another with ``m.replace(spring_k=50)``)."""
@@ -141,6 +149,7 @@ _BY_STATUS: Dict[int, Type[TofuError]] = {
         PluginError,
         StateError,
         InternalError,
+        Cancelled,
     )
 }
 
