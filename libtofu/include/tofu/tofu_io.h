@@ -75,6 +75,10 @@ typedef struct tofu_recording_info {
   double time_step;          /* tau of the recorded world, s               */
   uint32_t library_version;  /* tofu_version() of the writer               */
   uint32_t format_version;
+  uint64_t frames_in_file;   /* frames the file's datasets declare; more
+                                than frame_count when the reader stopped
+                                at a frame it cannot read intact (a writer
+                                killed mid-run): tofu_recording_reader_note */
 } tofu_recording_info;
 
 typedef struct tofu_recording_frame {
@@ -89,7 +93,17 @@ typedef struct tofu_recording_frame {
   double force_filtered[3];  /* N, eq 7 */
 } tofu_recording_frame;
 
+/* A recording whose writer was killed opens with the frames before the
+   first one that cannot be read intact (a damaged or missing compressed
+   chunk of any series, a frame the datasets were extended for but that was
+   never written): frame_count counts them, frames_in_file those declared.
+   Only a file whose mesh or layout cannot be read is refused. */
 TOFU_API tofu_status tofu_recording_open(const char* path, tofu_recording_reader** out);
+/* Where and why the frames stop short of frames_in_file ("frames 80 to 99
+   of the 100 the file declares cannot be read intact, ...: cannot read
+   /frames/positions"), or "" when every declared frame was read (and for
+   NULL). Valid until the reader is closed. */
+TOFU_API const char* tofu_recording_reader_note(const tofu_recording_reader* reader);
 TOFU_API void tofu_recording_reader_close(tofu_recording_reader* reader);
 TOFU_API tofu_status tofu_recording_get_info(const tofu_recording_reader* reader,
                                              tofu_recording_info* out);

@@ -63,7 +63,8 @@ struct Report {
   uint32_t magic;
   int32_t status;
   uint32_t length;
-  char message[1012];
+  uint64_t value;  // what the read returned
+  char message[1008];
 };
 
 bool isolation_disabled() {
@@ -89,7 +90,8 @@ uint64_t mapped_bytes() {
   return pages * uint64_t(sysconf(_SC_PAGESIZE));
 }
 
-[[noreturn]] void child(int fd, uint64_t image_bytes, const std::function<void()>& read, const CoverageShare& cov) {
+[[noreturn]] void child(int fd, uint64_t image_bytes, const std::function<uint64_t(std::string*)>& read,
+                        const CoverageShare& cov) {
   if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
   // A crash must end this process, whatever handlers the host installed.
   for (int s : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGTRAP, SIGSYS, SIGXCPU, SIGALRM}) signal(s, SIG_DFL);
@@ -125,7 +127,7 @@ uint64_t mapped_bytes() {
         big[0] = 1;
       }
     }
-    read();
+    r.value = read(&message);  // on success the message carries the read's note
     r.status = TOFU_OK;
   } catch (const Error& e) {
     r.status = e.status;
@@ -154,7 +156,20 @@ uint64_t mapped_bytes() {
 }  // namespace
 
 void check_in_child(const std::string& path, uint64_t image_bytes, const std::function<void()>& read) {
-  if (isolation_disabled()) return;
+  std::string note;
+  count_in_child(
+      path, image_bytes,
+      [&](std::string*) {
+        read();
+        return uint64_t(0);
+      },
+      &note);
+}
+
+uint64_t count_in_child(const std::string& path, uint64_t image_bytes,
+                        const std::function<uint64_t(std::string* note)>& read, std::string* note,
+                        std::string* died) {
+  if (isolation_disabled()) return read(note);
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) raise(TOFU_E_IO, path + ": cannot check it in a separate process (pipe: " + std::strerror(errno) + ")");
   const CoverageShare cov;
@@ -188,7 +203,10 @@ void check_in_child(const std::string& path, uint64_t image_bytes, const std::fu
   // A complete report is the answer even if the host reaps children itself
   // (SIGCHLD ignored: waitpid fails with ECHILD).
   if (got == sizeof r && r.magic == kMagic && r.length <= sizeof r.message) {
-    if (r.status == TOFU_OK) return;
+    if (r.status == TOFU_OK) {
+      note->assign(r.message, r.length);
+      return r.value;
+    }
     raise(tofu_status(r.status), std::string(r.message, r.length));
   }
   std::string why = "it died";
@@ -200,7 +218,10 @@ void check_in_child(const std::string& path, uint64_t image_bytes, const std::fu
   } else if (w == pid && WIFEXITED(ws)) {
     why = "exit status " + std::to_string(WEXITSTATUS(ws));
   }
-  raise(TOFU_E_IO, path + " is damaged: the HDF5 library failed reading it (" + why + ")");
+  const std::string sentence = path + " is damaged: the HDF5 library failed reading it (" + why + ")";
+  if (!died) raise(TOFU_E_IO, sentence);
+  *died = sentence;
+  return 0;
 }
 
 }  // namespace tofu::h5

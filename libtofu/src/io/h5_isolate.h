@@ -23,4 +23,13 @@ namespace tofu::h5 {
 // (holding its global lock) across the fork.
 void check_in_child(const std::string& path, uint64_t image_bytes, const std::function<void()>& read);
 
+// The same for a read that answers a count and a note (a recording's
+// intact frames, and where they stop): returns the count the child's `read`
+// returned, its note in *note. With `died` given, a child that died sets
+// *died to the sentence above and returns 0 instead of raising (the caller
+// may try a smaller read).
+uint64_t count_in_child(const std::string& path, uint64_t image_bytes,
+                        const std::function<uint64_t(std::string* note)>& read, std::string* note,
+                        std::string* died = nullptr);
+
 }  // namespace tofu::h5

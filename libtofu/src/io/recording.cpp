@@ -31,11 +31,13 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
 
+#include "core/abi.h"
 #include "io/h5.h"
 #include "io/h5_image.h"
 #include "io/h5_isolate.h"
@@ -514,6 +516,7 @@ struct tofu_recording_reader {
   Handle file;
   Handle frames_group;
   tofu_recording_info info{};
+  std::string note;  // where the frames stop short of those the file declares ("": they do not)
 };
 
 namespace {
@@ -673,31 +676,147 @@ struct FrameReader {
   }
 };
 
+// The frames of a writer that was killed (docs/reliability.md): the datasets
+// may declare frames whose compressed chunks were never written whole, or
+// were extended for a frame that was never written at all (its tick is the
+// fill value 0). The reader gives the frames before the first such one.
+class IntactFrames {
+ public:
+  explicit IntactFrames(const tofu_recording_reader& r) : r_(r), frames_(r) {}
+
+  // Frames [0, K) of the first `limit` that every series reads, with
+  // ticks that never go down; *note says why K stops short ("" if not).
+  uint64_t count(uint64_t limit, std::string* note) {
+    const uint64_t total = std::min<uint64_t>(limit, r_.info.frame_count);
+    size_t widest = 1;
+    for (const SeriesReader* s : all()) widest = std::max(widest, row_bytes(*s));
+    // One block of frames for every series, of up to 1 MiB of the widest
+    // (a row at a time, an hour's recording would take a minute to open).
+    const uint64_t per = std::max<uint64_t>(1, (uint64_t(1) << 20) / widest);
+    for (uint64_t k = 0; k < total; k += per) {
+      const uint64_t n = std::min<uint64_t>(per, total - k);
+      const uint64_t tick_before = last_tick_;
+      if (reads(k, n, note)) continue;
+      // The block holds the first bad frame: the longest good start of it.
+      uint64_t good = 0, bad = n;
+      std::string why = *note;
+      while (bad - good > 1) {
+        const uint64_t mid = good + (bad - good) / 2;
+        std::string w;
+        last_tick_ = tick_before;
+        if (reads(k, mid, &w))
+          good = mid;
+        else
+          bad = mid, why = w;
+      }
+      const uint64_t intact = k + good;
+      *note = describe(intact, why);
+      return intact;
+    }
+    note->clear();
+    return total;
+  }
+
+  // The sentence for frames that stop at `intact` of those declared.
+  std::string describe(uint64_t intact, const std::string& why) const {
+    char b[200];
+    std::snprintf(b, sizeof b, "frames %llu to %llu of the %llu the file declares cannot be read intact, ",
+                  (unsigned long long)intact, (unsigned long long)(r_.info.frame_count - 1),
+                  (unsigned long long)r_.info.frame_count);
+    return r_.path + ": " + b + "the reader gives the " + std::to_string(intact) + " before them (a writer killed "
+           "mid-run?): " + why;
+  }
+
+ private:
+  std::vector<const SeriesReader*> all() const {
+    return {&frames_.time,          &frames_.tick,         &frames_.positions, &frames_.alive,
+            &frames_.tool_position, &frames_.tool_orientation, &frames_.force, &frames_.filtered};
+  }
+  static size_t row_bytes(const SeriesReader& s) {
+    size_t row = H5Tget_size(s.mem_type);
+    for (hsize_t x : s.inner) row *= size_t(x);
+    return row;
+  }
+
+  // Whether frames [first, first + n) read from every series, ticks in order.
+  bool reads(uint64_t first, uint64_t n, std::string* why) {
+    if (n == 0) return true;
+    try {
+      for (const SeriesReader* s : all()) {
+        const size_t row = row_bytes(*s);
+        block_.resize(size_t(n) * row);
+        if (row > 0) s->read(first, n, block_.data(), r_.path);
+        if (s != &frames_.tick) continue;
+        for (uint64_t j = 0; j < n; ++j) {
+          uint64_t t;
+          std::memcpy(&t, block_.data() + 8 * j, 8);
+          if (first + j > 0 && t < last_tick_) {
+            *why = "frame " + std::to_string(first + j) + " has tick " + std::to_string(t) + ", below the " +
+                   std::to_string(last_tick_) + " of the frame before (never written)";
+            return false;
+          }
+          last_tick_ = t;
+        }
+      }
+    } catch (const tofu::h5::Error& e) {
+      *why = e.message;
+      return false;
+    }
+    return true;
+  }
+
+  const tofu_recording_reader& r_;
+  const FrameReader frames_;
+  std::vector<unsigned char> block_;
+  uint64_t last_tick_ = 0;
+};
+
 // In the child: everything a reader can later be asked for: the mesh, and
-// every frame of every series through the same datasets, chunks and
-// filters as read_frame, in blocks of up to 1 MiB (a row at a time, an
-// hour's recording would take a minute to open).
-void read_everything(tofu_recording_reader& r) {
+// the first `limit` frames of every series through the same datasets,
+// chunks and filters as read_frame. Returns how many of them are intact.
+uint64_t read_everything(tofu_recording_reader& r, uint64_t limit, std::string* note) {
   open_reader(r);
   const tofu_recording_info& i = r.info;
   std::vector<double> rest(3 * i.node_count);
   std::vector<uint32_t> springs(2 * i.spring_count), tets(4 * i.tet_count);
   std::vector<uint8_t> flags(i.node_count);
   read_mesh_into(r, rest.data(), springs.data(), tets.data(), flags.data());
-  const FrameReader frames(r);
-  const SeriesReader* all[] = {&frames.time,          &frames.tick,  &frames.positions, &frames.alive,
-                               &frames.tool_position, &frames.tool_orientation, &frames.force, &frames.filtered};
-  std::vector<unsigned char> block;
-  for (const SeriesReader* s : all) {
-    size_t row = H5Tget_size(s->mem_type);
-    for (hsize_t x : s->inner) row *= size_t(x);
-    const hsize_t per = std::max<hsize_t>(1, (hsize_t(1) << 20) / std::max<size_t>(row, 1));
-    for (uint64_t k = 0; k < i.frame_count; k += per) {
-      const hsize_t n = std::min<hsize_t>(per, i.frame_count - k);
-      block.resize(size_t(n) * row);
-      if (row > 0) s->read(k, n, block.data(), r.path);
+  return IntactFrames(r).count(limit, note);
+}
+
+// The frames the host may read: those a child read intact. A child that
+// died (libhdf5 crashed on a damaged chunk) is asked again for fewer
+// frames, bisecting for the longest start it reads through; one that dies
+// before any frame means the file is damaged where it cannot be read at all.
+uint64_t checked_frames(tofu_recording_reader& r, std::string* note) {
+  const uint64_t bytes = r.image.bytes.size();
+  const auto child = [&](uint64_t limit, std::string* n, std::string* died) {
+    return tofu::h5::count_in_child(
+        r.path, bytes, [&](std::string* m) { return read_everything(r, limit, m); }, n, died);
+  };
+  std::string died;
+  const uint64_t all = child(UINT64_MAX, note, &died);
+  if (died.empty()) return all;
+  std::string ignored;
+  child(0, &ignored, nullptr);  // raises if the child dies before the frames
+  open_reader(r);               // safe now: a child did the same
+  uint64_t good = 0, bad = r.info.frame_count;
+  std::string last_death = died;
+  while (bad - good > 1) {
+    const uint64_t mid = good + (bad - good) / 2;
+    std::string n, d;
+    const uint64_t k = child(mid, &n, &d);
+    if (!d.empty()) {
+      bad = mid, last_death = d;
+    } else if (k < mid) {  // a clean stop before the crash: that is where the frames end
+      *note = n;
+      return k;
+    } else {
+      good = mid;
     }
   }
+  *note = IntactFrames(r).describe(good, last_death);  // describe reads nothing
+  return good;
 }
 
 }  // namespace
@@ -711,8 +830,12 @@ extern "C" tofu_status tofu_recording_open(const char* path, tofu_recording_read
   auto r = std::make_unique<tofu_recording_reader>();
   r->path = path;
   r->image = tofu::h5::load_image(path);
-  tofu::h5::check_in_child(r->path, r->image.bytes.size(), [&] { read_everything(*r); });
+  std::string note;
+  const uint64_t intact = checked_frames(*r, &note);
   open_reader(*r);
+  r->info.frames_in_file = r->info.frame_count;
+  r->info.frame_count = std::min(r->info.frame_count, intact);
+  r->note = note;
   *out = r.release();
   return TOFU_OK;
   TOFU_H5_END
@@ -725,9 +848,17 @@ extern "C" void tofu_recording_reader_close(tofu_recording_reader* r) {
 
 extern "C" tofu_status tofu_recording_get_info(const tofu_recording_reader* r, tofu_recording_info* out) {
   if (!r) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "reader is NULL");
-  if (!out) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  *out = r->info;
-  return TOFU_OK;
+  // A caller that leaves struct_size 0 (zero-initialised) gets the whole
+  // struct, as before it grew; one that sets it gets at most that many bytes.
+  if (tofu::caller_struct_size(out) == 0) {
+    *out = r->info;
+    return TOFU_OK;
+  }
+  return tofu::write_out(r->info, "tofu_recording_info", out);
+}
+
+extern "C" const char* tofu_recording_reader_note(const tofu_recording_reader* r) {
+  return r ? r->note.c_str() : "";
 }
 
 extern "C" tofu_status tofu_recording_read_mesh(const tofu_recording_reader* r, double* rest_positions,

@@ -28,6 +28,7 @@ extern "C" tofu_status tofu_recording_open(const char*, tofu_recording_reader** 
   return unsupported();
 }
 extern "C" void tofu_recording_reader_close(tofu_recording_reader*) {}
+extern "C" const char* tofu_recording_reader_note(const tofu_recording_reader*) { return ""; }
 extern "C" tofu_status tofu_recording_get_info(const tofu_recording_reader*, tofu_recording_info*) {
   return unsupported();
 }
