@@ -260,6 +260,24 @@ std::string make_generated(const std::string& kind, const std::string& name) {
   if (name == "truncated_header") return copy_file(valid, out, 100), out;
   if (name == "truncated_half") return copy_file(valid, out, size / 2), out;
   if (name == "truncated_last_byte") return copy_file(valid, out, size - 1), out;
+  if (name == "damaged_frame_chunk") {  // a killed writer's: garbage over the last frame's compressed positions
+    haddr_t at = HADDR_UNDEF;
+    hsize_t bytes = 0;
+    {
+      H5File f(valid);
+      const hid_t d = H5Dopen2(f.id, "frames/positions", H5P_DEFAULT);
+      hsize_t coord[3] = {dims_of(f.id, "frames/time")[0] - 1, 0, 0};
+      unsigned mask = 0;
+      if (d < 0 || H5Dget_chunk_info_by_coord(d, coord, &mask, &at, &bytes) < 0 || at == HADDR_UNDEF) return "";
+      H5Dclose(d);
+    }
+    copy_file(valid, out);
+    std::fstream f(out, std::ios::binary | std::ios::in | std::ios::out);
+    f.seekp(std::streamoff(at + bytes / 4));
+    const std::string junk(size_t(bytes / 2), '\x5a');
+    f.write(junk.data(), std::streamsize(junk.size()));
+    return out;
+  }
   copy_file(valid, out);
   if (name == "bitflip_superblock" || name == "bitflip_everywhere") {
     std::fstream f(out, std::ios::binary | std::ios::in | std::ios::out);
@@ -537,6 +555,7 @@ Result load_recording(const std::string& path) {
     f.spring_alive = small ? alive.data() : nullptr;
     r = ok_or(tofu_recording_read_frame(rd, info.frame_count - 1, &f));
   }
+  if (r.status == "TOFU_OK") r.message = tofu_recording_reader_note(rd);  // where a damaged file's frames stop
   tofu_recording_reader_close(rd);
   return r;
 }

@@ -82,14 +82,20 @@ struct ReaderClose {
 };
 using ReaderPtr = std::unique_ptr<tofu_recording_reader, ReaderClose>;
 
-// The reader gives exactly frames [0, intact), bit for bit as written.
-void expect_intact_prefix(const Written& w, uint64_t intact, const char* why) {
+// The reader gives exactly frames [0, intact), bit for bit as written
+// (intact 0: as many as it says, at most `at_most`).
+void expect_intact_prefix(const Written& w, uint64_t intact, const char* why, uint64_t at_most = 0) {
   tofu_recording_reader* raw = nullptr;
   ASSERT_EQ(tofu_recording_open(w.path.c_str(), &raw), TOFU_OK) << tofu_last_error();
   ReaderPtr r(raw);
   tofu_recording_info info{};
   info.struct_size = sizeof info;
   ASSERT_EQ(tofu_recording_get_info(r.get(), &info), TOFU_OK);
+  if (at_most > 0) {
+    EXPECT_GT(info.frame_count, 0u);
+    EXPECT_LE(info.frame_count, at_most);
+    intact = info.frame_count;
+  }
   EXPECT_EQ(info.frame_count, intact);
   EXPECT_EQ(info.frames_in_file, 40u);
   const std::string note = tofu_recording_reader_note(r.get());
@@ -134,6 +140,18 @@ TEST(RecordingDamage, ADamagedCompressedChunkEndsTheFramesWhereItStarts) {
   ASSERT_EQ(tofu_recording_get_info(r.get(), &info), TOFU_OK);
   EXPECT_EQ(info.frame_count, 40u);
   EXPECT_EQ(info.frames_in_file, 40u);
+}
+
+TEST(RecordingDamage, AFileCutShortGivesTheFramesInTheBytesLeft) {
+  // Cut in the middle of the positions chunk of frame 30: libhdf5 refuses a
+  // file shorter than its superblock says, so the reader fills the lost
+  // end with zeros, which no compressed chunk inflates from.
+  if (!hdf5_built()) GTEST_SKIP() << "built without HDF5";
+  const Written w = write_recording("recording_cut_short");
+  const Chunk c = chunk_of(w.path, "positions", 30);
+  ASSERT_NE(c.offset, HADDR_UNDEF);
+  std::filesystem::resize_file(w.path, c.offset + c.size / 2);
+  expect_intact_prefix(w, 0, "the file is cut short", c.first_frame);
 }
 
 TEST(RecordingDamage, ATickChunkOfZerosEndsTheFramesAtTheFirstNeverWritten) {

@@ -18,9 +18,29 @@ bool has_signature(const std::vector<unsigned char>& b) {
   return false;
 }
 
+// The end of file the superblock at offset 0 records (versions 0 to 3,
+// 8-byte addresses, little-endian), or 0 if it cannot tell.
+uint64_t stored_end_of_file(const std::vector<unsigned char>& b) {
+  static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  if (b.size() < 16 || std::memcmp(b.data(), sig, 8) != 0) return 0;
+  const unsigned version = b[8];
+  size_t offsets = 0, at = 0;
+  if (version == 0 || version == 1) {
+    offsets = b[13];
+    at = (version == 0 ? 24 : 28) + 2 * offsets;  // after the base and free-space addresses
+  } else if (version == 2 || version == 3) {
+    offsets = b[9];
+    at = 12 + 2 * offsets;  // after the base and superblock-extension addresses
+  }
+  if (offsets != 8 || at + 8 > b.size()) return 0;
+  uint64_t eof = 0;
+  for (int i = 7; i >= 0; --i) eof = (eof << 8) | b[at + size_t(i)];
+  return eof;
+}
+
 }  // namespace
 
-Image load_image(const std::string& path) {
+Image load_image(const std::string& path, bool fill_cut_end) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) raise(TOFU_E_IO, path + ": no such file");
   const uintmax_t size = std::filesystem::file_size(path, ec);
@@ -36,6 +56,13 @@ Image load_image(const std::string& path) {
       in.peek() != std::ifstream::traits_type::eof())
     raise(TOFU_E_IO, path + ": cannot read it (changed while being read?)");
   if (!has_signature(im.bytes)) raise(TOFU_E_PARSE, path + ": not an HDF5 file (or truncated before its header)");
+  if (fill_cut_end) {
+    const uint64_t end = stored_end_of_file(im.bytes);
+    if (end > im.bytes.size() && end <= kMaxImageBytes) {
+      im.missing_bytes = end - im.bytes.size();
+      im.bytes.resize(size_t(end), 0);
+    }
+  }
   return im;
 }
 

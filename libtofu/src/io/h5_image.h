@@ -18,11 +18,17 @@ constexpr uint64_t kMaxImageBytes = uint64_t(4) << 30;
 struct Image {
   std::string path;
   std::vector<unsigned char> bytes;
+  uint64_t missing_bytes = 0;  // zeros added past the file's end (load_image's fill_cut_end)
 };
 
 // Reads the file; TOFU_E_IO if it is missing, unreadable or too large,
 // TOFU_E_PARSE if it has no HDF5 signature (empty, text, truncated).
-Image load_image(const std::string& path);
+// fill_cut_end: a file shorter than the end its superblock records (cut
+// short) is filled with zeros up to it, so that libhdf5 opens it at all and
+// what lay in the lost bytes fails to read (a recording's frames: deflate
+// refuses zeros; never for a checkpoint, whose contiguous data would read
+// as zeros).
+Image load_image(const std::string& path, bool fill_cut_end = false);
 
 // Opens the image read-only without copying it (the core driver reads the
 // bytes in place): the image must outlive, and stay where it is, as long as

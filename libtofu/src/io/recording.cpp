@@ -546,13 +546,42 @@ void open_reader(tofu_recording_reader& r) {
   std::vector<hsize_t> dims;
   if (H5Lexists(root, "mesh", H5P_DEFAULT) <= 0) raise(TOFU_E_PARSE, p + ": group /mesh is missing");
   Handle mesh = tofu::h5::group(H5Gopen2(root, "mesh", H5P_DEFAULT));
-  tofu::h5::open_checked(mesh.get(), "rest_positions", H5T_FLOAT, dims, {0, 3}, p);
+  // In a file cut short, the mesh must lie in the bytes that are there
+  // (the zeros past them would read as a mesh).
+  const uint64_t real_end = r.image.bytes.size() - r.image.missing_bytes;
+  const auto within_file = [&](const Handle& d, const char* name) {
+    if (r.image.missing_bytes == 0) return;
+    const auto lost = [&] {
+      raise(TOFU_E_PARSE, p + ": the file is cut short (" + std::to_string(r.image.missing_bytes) +
+                              " bytes before the end its header records) and its /mesh/" + name + " was in them");
+    };
+    Handle dcpl = tofu::h5::plist(H5Dget_create_plist(d.get()));
+    if (H5Pget_layout(dcpl.get()) == H5D_CONTIGUOUS) {
+      const haddr_t at = H5Dget_offset(d.get());
+      if (H5Dget_storage_size(d.get()) > 0 && (at == HADDR_UNDEF || at + H5Dget_storage_size(d.get()) > real_end))
+        lost();
+    } else if (H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {  // the mesh's chunks run along its first dimension
+      hsize_t chunk[2] = {0, 0}, coord[2] = {0, 0};
+      if (H5Pget_chunk(dcpl.get(), 2, chunk) < 1 || chunk[0] == 0) lost();
+      for (hsize_t k = 0; k < dims[0]; k += chunk[0]) {
+        coord[0] = k;
+        unsigned mask = 0;
+        haddr_t at = HADDR_UNDEF;
+        hsize_t size = 0;
+        if (H5Dget_chunk_info_by_coord(d.get(), coord, &mask, &at, &size) < 0 || at == HADDR_UNDEF ||
+            at + size > real_end)
+          lost();
+      }
+    }
+  };
+  within_file(tofu::h5::open_checked(mesh.get(), "rest_positions", H5T_FLOAT, dims, {0, 3}, p), "rest_positions");
   i.node_count = size_t(dims[0]);
-  tofu::h5::open_checked(mesh.get(), "springs", H5T_INTEGER, dims, {0, 2}, p);
+  within_file(tofu::h5::open_checked(mesh.get(), "springs", H5T_INTEGER, dims, {0, 2}, p), "springs");
   i.spring_count = size_t(dims[0]);
-  tofu::h5::open_checked(mesh.get(), "tets", H5T_INTEGER, dims, {0, 4}, p);
+  within_file(tofu::h5::open_checked(mesh.get(), "tets", H5T_INTEGER, dims, {0, 4}, p), "tets");
   i.tet_count = size_t(dims[0]);
-  tofu::h5::open_checked(mesh.get(), "surface_flags", H5T_INTEGER, dims, {i.node_count}, p);
+  within_file(tofu::h5::open_checked(mesh.get(), "surface_flags", H5T_INTEGER, dims, {i.node_count}, p),
+              "surface_flags");
   if (H5Lexists(root, "frames", H5P_DEFAULT) <= 0) raise(TOFU_E_PARSE, p + ": group /frames is missing");
   r.frames_group = tofu::h5::group(H5Gopen2(root, "frames", H5P_DEFAULT));
   const hid_t g = r.frames_group.get();
@@ -829,9 +858,14 @@ extern "C" tofu_status tofu_recording_open(const char* path, tofu_recording_read
   TOFU_H5_BEGIN
   auto r = std::make_unique<tofu_recording_reader>();
   r->path = path;
-  r->image = tofu::h5::load_image(path);
+  r->image = tofu::h5::load_image(path, true);
   std::string note;
   const uint64_t intact = checked_frames(*r, &note);
+  if (r->image.missing_bytes > 0) {
+    const std::string frames = note.empty() ? " (every frame read)" : "; " + note.substr(r->path.size() + 2);
+    note = r->path + ": the file is cut short, " + std::to_string(r->image.missing_bytes) +
+           " bytes before the end its header records" + frames;
+  }
   open_reader(*r);
   r->info.frames_in_file = r->info.frame_count;
   r->info.frame_count = std::min(r->info.frame_count, intact);
