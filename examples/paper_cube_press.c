@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
     fprintf(stderr, "setup failed: %s\n", tofu_last_error());
     return 1;
   }
+  info.struct_size = sizeof info; /* an output is written to at most struct_size bytes */
+  r.struct_size = sizeof r;
   tofu_mesh_get_info(mesh, &info);
   printf("libtofu %u: the paper's cube press\n", tofu_version());
   printf("mesh: %zu nodes (%zu surface, %zu inner), %zu springs, %zu tets, volume %.3f cm^3\n",

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  info.struct_size = sizeof info;  /* outputs are written to at most struct_size bytes */
+  r.struct_size = sizeof r;
   tofu_mesh_get_info(mesh, &info);
   tofu_world_get_report(world, &r);
   h = fnv1a(h, tofu_world_positions(world), 3 * info.node_count * sizeof(double));

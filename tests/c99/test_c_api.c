@@ -68,6 +68,7 @@ int main(void) {
       break;
     }
   }
+  report.struct_size = sizeof report; /* an output is written to at most struct_size bytes */
   CHECK(tofu_world_get_report(world, &report) == TOFU_OK);
   CHECK(report.tick == 3500);
   CHECK(report.contact_count > 0);

@@ -26,7 +26,7 @@ TEST(MeshBadInput, NullDefOrOut) {
 
 TEST(MeshBadInput, StructSizeTooSmall) {
   tofu_mesh_def d = tofu_mesh_def_default();
-  d.struct_size = 8;
+  d.struct_size = 2;  // under 4: not even struct_size (a smaller def is read by prefix: AbiGrowth.*)
   expect_refused(d, "struct_size");
   d.struct_size = 0;
   expect_refused(d, "struct_size");

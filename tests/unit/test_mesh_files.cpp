@@ -92,7 +92,7 @@ TEST(MeshFiles, BadDefIsRefusedBeforeReading) {
   EXPECT_MESH_FAILS(tofu_mesh_build_from_file(data_path("cube.obj").c_str(), &d, &m), m, TOFU_E_INVALID_ARGUMENT,
                     "spacing");
   d = tofu_mesh_def_default();
-  d.struct_size = 4;
+  d.struct_size = 3;  // under 4 (a smaller def is read by prefix: AbiGrowth.*)
   EXPECT_MESH_FAILS(tofu_mesh_build_from_file(data_path("cube.obj").c_str(), &d, &m), m, TOFU_E_INVALID_ARGUMENT,
                     "struct_size");
 }

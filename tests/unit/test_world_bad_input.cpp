@@ -48,7 +48,7 @@ TEST(WorldBadInput, EveryDefFieldOutOfRangeIsRefusedByName) {
       {"ground_height", [](tofu_world_def& d) { d.ground_height = -kInf; }},
       {"force_filter_window", [](tofu_world_def& d) { d.force_filter_window = 0; }},
       {"features", [](tofu_world_def& d) { d.features = 0x80000000u; }},
-      {"struct_size", [](tofu_world_def& d) { d.struct_size = 8; }},
+      {"struct_size", [](tofu_world_def& d) { d.struct_size = 2; }},  // under 4; smaller: AbiGrowth.*
   };
   for (const BadField& c : cases) {
     tofu_world_def def = tofu_world_def_paper();
@@ -121,7 +121,7 @@ TEST(WorldBadInput, BadToolKeepsTheOldToolAndPose) {
   EXPECT_EQ(tofu_world_set_tool(w.get(), &bad), TOFU_E_INVALID_ARGUMENT);
   EXPECT_NE(std::strstr(tofu_last_error(), "shape"), nullptr);
   bad = stick;
-  bad.struct_size = 4;
+  bad.struct_size = 2;
   EXPECT_EQ(tofu_world_set_tool(w.get(), &bad), TOFU_E_INVALID_ARGUMENT);
 
   const double nan_pos[3] = {0, kNaN, 0};

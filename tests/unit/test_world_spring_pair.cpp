@@ -44,7 +44,8 @@ double exact_stretch(double m, double c, double k, double t) {
 double max_error(double alpha, double tau, uint32_t substeps) {
   Pair p = make_pair(alpha, tau, substeps);
   const double m = tofu_world_masses(p.world.get())[0], c = tofu_world_damping(p.world.get())[0];
-  tofu_world_def def;
+  tofu_world_def def{};
+  def.struct_size = sizeof def;
   tofu_world_get_def(p.world.get(), &def);
   const double period = 2 * M_PI / std::sqrt(2 * def.material.spring_k / m);
   const uint32_t ticks = uint32_t(2 * period / tau);

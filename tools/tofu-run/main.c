@@ -165,6 +165,7 @@ int main(int argc, char** argv) {
   /* The default scene still runs on a library built without HDF5 or OSMesa. */
   run.skip_unsupported_outputs = path == NULL;
   if (!quiet && isatty(STDERR_FILENO)) run.progress = progress;
+  sum.struct_size = sizeof sum;
   s = tofu_scene_run(scene, &run, &sum);
   if (s != TOFU_OK) {
     fprintf(stderr, "tofu-run: %s: %s\n", tofu_status_string(s), tofu_last_error());

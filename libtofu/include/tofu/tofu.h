@@ -10,7 +10,12 @@
  *  - every fallible call returns a tofu_status; on failure tofu_last_error()
  *    holds a sentence about it and no object has changed;
  *  - definition structs are made by their _default() function, then edited;
- *    each starts with struct_size so the ABI can grow;
+ *    each starts with struct_size so the ABI can grow: new fields are only
+ *    appended, a def is read as the library's defaults then the caller's
+ *    first struct_size bytes (an older, smaller def gets the defaults for
+ *    the rest), and an output struct is written to at most the caller's
+ *    struct_size bytes, which then says how many were (0: the whole
+ *    struct); under 4 bytes is TOFU_E_INVALID_ARGUMENT;
  *  - destroy functions accept NULL.
  */
 #ifndef TOFU_TOFU_H
@@ -230,6 +235,9 @@ typedef struct tofu_material {
                                any spacing (solid 0.0034; 0: no scaling)    */
 } tofu_material;
 
+/* tofu_world_def holds tofu_material by value (and tofu_scene_info holds
+   tofu_world_def): so that the fields after it never move, tofu_material is
+   frozen as it is here, and new parameters are appended to tofu_world_def. */
 typedef struct tofu_world_def {
   uint32_t struct_size;
   tofu_material material;

@@ -57,7 +57,14 @@ typedef enum tofu_scene_motion {
   TOFU_SCENE_MOTION_DEVICE = 2     /* a device plugin drives the tool        */
 } tofu_scene_motion;
 
-/* What a scene describes; strings are owned by the scene. */
+/* What a scene describes; strings are owned by the scene. Written to at
+   most the caller's struct_size bytes (0: the whole struct), like every
+   output. It holds three defs by value, so its layout is theirs too: under
+   the growth rule a struct grows only at its end, and a field after a def
+   would move if the def grew. So tofu_mesh_def, tofu_world_def and
+   tofu_tool_def are frozen as they are here (their struct_size stays), and
+   what a scene will need beyond them is appended to tofu_scene_info itself,
+   after has_checkpoint. */
 typedef struct tofu_scene_info {
   uint32_t struct_size;
   const char* name;

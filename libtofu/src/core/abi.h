@@ -80,6 +80,22 @@ tofu_status write_out(const T& value, const char* type, T* out) {
   return TOFU_OK;
 }
 
+// write_out for the entry points that wrote the whole struct before the
+// rule (tofu.h's and tofu_io.h's getters): a struct_size of 0, a zeroed
+// struct whose caller never set it (built with this header, as the tests and
+// bindings long did), still gets the whole struct; any other size is
+// write_out's.
+template <class T>
+tofu_status write_out_or_whole(const T& value, const char* type, T* out) {
+  if (out != nullptr && caller_struct_size(out) == 0) {
+    T v = value;
+    v.struct_size = static_cast<uint32_t>(sizeof(T));
+    std::memcpy(static_cast<void*>(out), &v, sizeof(T));
+    return TOFU_OK;
+  }
+  return write_out(value, type, out);
+}
+
 // The same into element i of the caller's array of structs of stride
 // `stride` bytes (the caller's struct_size of element 0).
 template <class T>

@@ -320,13 +320,9 @@ extern "C" tofu_status tofu_recording_create(const char* path, const tofu_world*
   *out = nullptr;
   if (!path || !*path) return fail(TOFU_E_INVALID_ARGUMENT, "path is NULL or empty");
   if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
-  tofu_recording_def d = tofu_recording_def_default();
-  if (def) {
-    if (def->struct_size < sizeof(tofu_recording_def))
-      return fail(TOFU_E_INVALID_ARGUMENT, "def->struct_size is %u, expected %zu: start from tofu_recording_def_default()",
-                  def->struct_size, sizeof(tofu_recording_def));
-    d = *def;
-  }
+  tofu_recording_def d{};  // NULL: the defaults; an older caller's smaller def: the defaults past its size
+  if (tofu_status s = tofu::read_def(def, tofu_recording_def_default(), "tofu_recording_def", &d); s != TOFU_OK)
+    return s;
   if (!(std::isfinite(d.rate) && d.rate >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "rate must be >= 0 frames/s, got %g", d.rate);
   if (d.compression > 9) return fail(TOFU_E_INVALID_ARGUMENT, "compression must be in [0, 9], got %u", d.compression);
   if (d.flush_every < 1) return fail(TOFU_E_INVALID_ARGUMENT, "flush_every must be >= 1 frame");
@@ -909,13 +905,21 @@ extern "C" tofu_status tofu_recording_read_frame(const tofu_recording_reader* r,
   using tofu::fail;
   if (!r) return fail(TOFU_E_INVALID_ARGUMENT, "reader is NULL");
   if (!f) return fail(TOFU_E_INVALID_ARGUMENT, "frame is NULL");
-  if (f->struct_size < sizeof(tofu_recording_frame))
-    return fail(TOFU_E_INVALID_ARGUMENT, "frame->struct_size is %u, expected %zu", f->struct_size, sizeof(tofu_recording_frame));
+  // In and out: the caller's arrays from its first struct_size bytes (an
+  // older, smaller frame has NULL for what it does not know), and the
+  // values back into at most those bytes.
+  tofu_recording_frame v{};
+  if (tofu::caller_struct_size(f) < sizeof(uint32_t))
+    return fail(TOFU_E_INVALID_ARGUMENT, "frame->struct_size is %u: set it to sizeof(tofu_recording_frame)",
+                tofu::caller_struct_size(f));
+  tofu_recording_frame none{};
+  none.struct_size = sizeof none;
+  if (tofu_status s = tofu::read_def(f, none, "tofu_recording_frame", &v); s != TOFU_OK) return s;
   if (index >= r->info.frame_count)
     return fail(TOFU_E_INVALID_ARGUMENT, "frame %llu does not exist: the recording has %llu",
                 (unsigned long long)index, (unsigned long long)r->info.frame_count);
   TOFU_H5_BEGIN
-  FrameReader(*r).read_frame(r->path, index, f);
-  return TOFU_OK;
+  FrameReader(*r).read_frame(r->path, index, &v);
+  return tofu::write_out(v, "tofu_recording_frame", f);
   TOFU_H5_END
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/abi.h"
 #include "core/enum_value.h"
 #include "core/error.h"
 #include "mesh/mesh.h"
@@ -32,10 +33,6 @@ tofu_status check_positive(const char* field, double value) {
 
 // The fields every build uses: size, spacing, snapping, relaxation, placement.
 tofu_status validate_network_fields(const tofu_mesh_def& def) {
-  if (def.struct_size < sizeof(tofu_mesh_def))
-    return fail(TOFU_E_INVALID_ARGUMENT,
-                "def->struct_size is %" PRIu32 ", expected at least %zu: start from tofu_mesh_def_default()",
-                def.struct_size, sizeof(tofu_mesh_def));
   if (tofu_status s = check_positive("spacing", def.spacing)) return s;
   if (!std::isfinite(def.snap_distance) || def.snap_distance < 0 || def.snap_distance >= def.spacing)
     return fail(TOFU_E_INVALID_ARGUMENT,
@@ -201,7 +198,9 @@ tofu_status tofu_mesh_build(const tofu_mesh_def* def, tofu_mesh** out) {
   TOFU_GUARD_BEGIN
   if (!def) return fail(TOFU_E_INVALID_ARGUMENT, "def is NULL");
   if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  return build(*def, out);
+  tofu_mesh_def used{};
+  if (tofu_status s = tofu::read_def(def, tofu_mesh_def_default(), "tofu_mesh_def", &used)) return s;
+  return build(used, out);
   TOFU_GUARD_END
 }
 
@@ -209,12 +208,8 @@ tofu_status tofu_mesh_build_from_file(const char* path, const tofu_mesh_def* def
   TOFU_GUARD_BEGIN
   if (!path) return fail(TOFU_E_INVALID_ARGUMENT, "path is NULL");
   if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  // struct_size is checked before the rest of *def is read.
-  if (def && def->struct_size < sizeof(tofu_mesh_def))
-    return fail(TOFU_E_INVALID_ARGUMENT,
-                "def->struct_size is %" PRIu32 ", expected at least %zu: start from tofu_mesh_def_default()",
-                def->struct_size, sizeof(tofu_mesh_def));
-  const tofu_mesh_def used = def ? *def : tofu_mesh_def_default();
+  tofu_mesh_def used{};  // NULL: the defaults
+  if (tofu_status s = tofu::read_def(def, tofu_mesh_def_default(), "tofu_mesh_def", &used)) return s;
   if (tofu_status s = validate_network_fields(used)) return s;
   tofu::meshing::TriangleSoup soup;
   if (tofu_status s = tofu::meshing::read_triangle_file(path, soup)) return s;
@@ -308,8 +303,7 @@ tofu_status tofu_mesh_get_info(const tofu_mesh* mesh, tofu_mesh_info* out) {
     info.edge_length_mean = sum / double(mesh->rest_lengths.size());
   }
   info.volume = mesh->volume;
-  *out = info;
-  return TOFU_OK;
+  return tofu::write_out_or_whole(info, "tofu_mesh_info", out);
   TOFU_GUARD_END
 }
 

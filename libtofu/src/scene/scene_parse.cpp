@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/abi.h"
 #include "core/error.h"
 #include "scene/scene.h"
 
@@ -835,8 +836,7 @@ extern "C" tofu_status tofu_scene_get_info(const tofu_scene* s, tofu_scene_info*
   i.has_recording = s->recording.on;
   i.has_pictures = s->pictures.on;
   i.has_checkpoint = s->checkpoint.on;
-  *out = i;
-  return TOFU_OK;
+  return tofu::write_out_or_whole(i, "tofu_scene_info", out);
 }
 
 extern "C" tofu_status tofu_scene_tool_pose(const tofu_scene* s, double t, double position[3],

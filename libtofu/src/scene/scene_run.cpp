@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/abi.h"
 #include "core/error.h"
 #include "scene/gif.h"
 #include "scene/scene.h"
@@ -440,14 +441,13 @@ extern "C" tofu_status tofu_scene_run(const tofu_scene* scene, const tofu_scene_
                                       tofu_scene_summary* out) {
   using tofu::fail;
   if (!scene) return fail(TOFU_E_INVALID_ARGUMENT, "scene is NULL");
-  tofu_scene_run_def d = tofu_scene_run_def_default();
-  if (def) {
-    if (def->struct_size < sizeof(tofu_scene_run_def))
-      return fail(TOFU_E_INVALID_ARGUMENT, "def->struct_size is %u, expected %zu: start from tofu_scene_run_def_default()",
-                  def->struct_size, sizeof(tofu_scene_run_def));
-    d = *def;
-    if (!(d.progress_interval >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "progress_interval must be >= 0 s");
-  }
+  tofu_scene_run_def d{};  // NULL: the defaults; an older caller's smaller def: the defaults past its size
+  if (tofu_status s = tofu::read_def(def, tofu_scene_run_def_default(), "tofu_scene_run_def", &d); s != TOFU_OK)
+    return s;
+  if (!(d.progress_interval >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "progress_interval must be >= 0 s");
+  if (out && tofu::caller_struct_size(out) != 0 && tofu::caller_struct_size(out) < sizeof(uint32_t))
+    return fail(TOFU_E_INVALID_ARGUMENT, "tofu_scene_summary.struct_size is %u: set it to sizeof(tofu_scene_summary)",
+                tofu::caller_struct_size(out));
   tofu_scene_summary sum{};
   sum.struct_size = sizeof sum;
   sum.first_cut_time = -1;
@@ -456,6 +456,6 @@ extern "C" tofu_status tofu_scene_run(const tofu_scene* scene, const tofu_scene_
   tofu::scene::Run run(*scene, d, sum);
   st = run.go();
   TOFU_GUARD_END
-  if (out) *out = sum;
+  if (out) tofu::write_out_or_whole(sum, "tofu_scene_summary", out);
   return st;
 }

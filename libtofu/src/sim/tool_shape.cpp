@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/abi.h"
 #include "core/enum_value.h"
 #include "core/error.h"
 
@@ -139,11 +140,11 @@ Eigen::Vector3d ToolShape::exit_point(const Eigen::Vector3d& inside,
   return out;
 }
 
-tofu_status make_tool_shape(const tofu_tool_def* def, std::unique_ptr<ToolShape>* out) {
-  if (!def) return fail(TOFU_E_INVALID_ARGUMENT, "tool def is NULL");
-  if (def->struct_size < sizeof(tofu_tool_def))
-    return fail(TOFU_E_INVALID_ARGUMENT, "tool def struct_size %u is smaller than %zu: make it with a tofu_tool_* function",
-                def->struct_size, sizeof(tofu_tool_def));
+tofu_status make_tool_shape(const tofu_tool_def* caller_def, std::unique_ptr<ToolShape>* out) {
+  if (!caller_def) return fail(TOFU_E_INVALID_ARGUMENT, "tool def is NULL");
+  tofu_tool_def used{};  // an older caller's smaller def: the round stick's fields past its struct_size
+  if (tofu_status s = read_def(caller_def, tofu_tool_round_stick(), "tofu_tool_def", &used); s != TOFU_OK) return s;
+  const tofu_tool_def* def = &used;
   switch (enum_value(def->shape)) {
     case TOFU_TOOL_CYLINDER:
       if (!positive_finite(def->radius)) return fail(TOFU_E_INVALID_ARGUMENT, "tool.radius must be > 0, got %g", def->radius);

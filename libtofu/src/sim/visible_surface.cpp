@@ -30,6 +30,7 @@
 #include <cstring>
 #include <unordered_map>
 
+#include "core/abi.h"
 #include "core/error.h"
 #include "sim/world.h"
 
@@ -286,8 +287,7 @@ extern "C" tofu_status tofu_world_surface(tofu_world* w, tofu_surface* out) {
   s.triangle_count = vs.flags.size();
   s.outer_triangle_count = vs.outer_count;
   s.fracture_triangle_count = vs.fracture_count;
-  *out = s;
-  return TOFU_OK;
+  return tofu::write_out_or_whole(s, "tofu_surface", out);
   TOFU_GUARD_END
 }
 

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <limits>
 
+#include "core/abi.h"
 #include "core/enum_value.h"
 #include "core/error.h"
 #include "sim/visible_surface.h"
@@ -158,15 +159,16 @@ extern "C" tofu_world_def tofu_world_def_default(void) {
   return d;
 }
 
-extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world_def* def,
+extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world_def* caller_def,
                                          tofu_world** out) {
   using tofu::fail;
   if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
   if (!mesh) return fail(TOFU_E_INVALID_ARGUMENT, "mesh is NULL");
-  if (!def) return fail(TOFU_E_INVALID_ARGUMENT, "def is NULL: start from tofu_world_def_default()");
-  if (def->struct_size < sizeof(tofu_world_def))
-    return fail(TOFU_E_INVALID_ARGUMENT, "def.struct_size %u is smaller than %zu: start from tofu_world_def_default()",
-                def->struct_size, sizeof(tofu_world_def));
+  if (!caller_def) return fail(TOFU_E_INVALID_ARGUMENT, "def is NULL: start from tofu_world_def_default()");
+  tofu_world_def used{};  // an older caller's smaller def: the defaults past its struct_size
+  if (tofu_status s = tofu::read_def(caller_def, tofu_world_def_default(), "tofu_world_def", &used); s != TOFU_OK)
+    return s;
+  const tofu_world_def* def = &used;
   if (tofu_status s = validate(*def); s != TOFU_OK) return s;
   // The spring pass addresses its records (4 doubles per spring) by 32-bit offsets.
   if (mesh->spring_count() >= (size_t(1) << 30))
@@ -354,16 +356,12 @@ extern "C" tofu_status tofu_world_cancel(tofu_world* w) {
 
 extern "C" tofu_status tofu_world_get_report(const tofu_world* w, tofu_step_report* out) {
   if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
-  if (!out) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  *out = w->report;
-  return TOFU_OK;
+  return tofu::write_out_or_whole(w->report, "tofu_step_report", out);
 }
 
 extern "C" tofu_status tofu_world_get_def(const tofu_world* w, tofu_world_def* out) {
   if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
-  if (!out) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  *out = w->def;
-  return TOFU_OK;
+  return tofu::write_out_or_whole(w->def, "tofu_world_def", out);
 }
 
 extern "C" const tofu_mesh* tofu_world_mesh(const tofu_world* w) { return w ? w->mesh : nullptr; }
@@ -428,9 +426,9 @@ extern "C" tofu_status tofu_world_get_tet_stats(const tofu_world* w, tofu_tet_st
   using tofu::fail;
   if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
   if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  if (out->struct_size < sizeof(tofu_tet_stats))
-    return fail(TOFU_E_INVALID_ARGUMENT, "out->struct_size %u is smaller than %zu: set it to sizeof(tofu_tet_stats)",
-                out->struct_size, sizeof(tofu_tet_stats));
+  if (tofu::caller_struct_size(out) < sizeof(uint32_t))
+    return fail(TOFU_E_INVALID_ARGUMENT, "tofu_tet_stats.struct_size is %u: set it to sizeof(tofu_tet_stats)",
+                tofu::caller_struct_size(out));
   const tofu_mesh& mesh = *w->mesh;
   const double* x = w->positions.data();
   const double* x0 = mesh.rest_positions.data();
@@ -448,6 +446,5 @@ extern "C" tofu_status tofu_world_get_tet_stats(const tofu_world* w, tofu_tet_st
     rest += tofu::tet_volume(x0 + 3 * size_t(n[0]), x0 + 3 * size_t(n[1]), x0 + 3 * size_t(n[2]), x0 + 3 * size_t(n[3]));
   }
   r.intact_volume_ratio = rest > 0 ? now / rest : 1.0;
-  *out = r;
-  return TOFU_OK;
+  return tofu::write_out(r, "tofu_tet_stats", out);
 }
