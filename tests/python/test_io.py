@@ -118,6 +118,7 @@ def test_recording_written_and_read_back(mesh, tmp_path):
     with libtofu.RecordingReader(path) as reader:
         info = reader.info
         assert len(reader) == info["frame_count"] == 4
+        assert info["frames_in_file"] == 4 and reader.note == ""  # an intact file: every frame, no note
         assert (info["node_count"], info["spring_count"]) == (mesh.node_count, mesh.spring_count)
         assert info["time_step"] == world.time_step
         m = reader.mesh()

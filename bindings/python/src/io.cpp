@@ -278,11 +278,15 @@ void bind_io(py::module_& m) {
             return py::dict("node_count"_a = i.node_count, "spring_count"_a = i.spring_count,
                             "tet_count"_a = i.tet_count, "frame_count"_a = i.frame_count, "rate"_a = i.rate,
                             "time_step"_a = i.time_step, "library_version"_a = i.library_version,
-                            "format_version"_a = i.format_version);
+                            "format_version"_a = i.format_version, "frames_in_file"_a = i.frames_in_file);
           },
           "node_count, spring_count, tet_count, frame_count, rate (frames per simulated s),\n"
-          "time_step, library_version, format_version.")
+          "time_step, library_version, format_version, frames_in_file (more than frame_count when\n"
+          "the frames stop at one a killed writer left damaged: see note).")
       .def_property_readonly("frame_count", [](const Reader& r) { return r.info.frame_count; })
+      .def_property_readonly(
+          "note", [](const Reader& r) { return std::string(tofu_recording_reader_note(r.use())); },
+          "Where and why the frames stop short of those the file declares ('' if they do not).")
       .def(
           "mesh",
           [](const Reader& r) {

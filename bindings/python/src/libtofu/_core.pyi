@@ -674,9 +674,13 @@ class RecordingReader:
     def __init__(self, path: PathLike) -> None: ...
     @property
     def info(self) -> Dict[str, Any]:
-        """node_count, spring_count, tet_count, frame_count, rate, time_step, library_version, format_version."""
+        """node_count, spring_count, tet_count, frame_count, rate, time_step, library_version, format_version,
+        frames_in_file."""
     @property
     def frame_count(self) -> int: ...
+    @property
+    def note(self) -> str:
+        """Where and why the frames stop short of those the file declares ('' if they do not)."""
     def mesh(self) -> Dict[str, npt.NDArray[Any]]:
         """rest_positions (n, 3), springs (s, 2), tets (t, 4), surface_flags (n,)."""
     def frame(self, index: int, *, positions: bool = True, spring_alive: bool = True) -> Dict[str, Any]:
