@@ -60,7 +60,7 @@ namespace Tofu
         public static Mesh Box(double sizeX = 0.03, double sizeY = 0.03, double sizeZ = 0.03, double spacing = 0.0034)
         {
             tofu_mesh_def d = TofuNative.tofu_mesh_def_default();
-            d.shape = tofu_shape.TOFU_SHAPE_BOX;
+            d.shape = (int)tofu_shape.TOFU_SHAPE_BOX;  // an int32_t field naming a tofu_shape, as in C
             d.set_size(new[] { sizeX, sizeY, sizeZ });
             d.spacing = spacing;
             return Build(d);
@@ -68,7 +68,7 @@ namespace Tofu
         public static Mesh Sphere(double radius, double spacing = 0.0034)
         {
             tofu_mesh_def d = TofuNative.tofu_mesh_def_default();
-            d.shape = tofu_shape.TOFU_SHAPE_SPHERE;
+            d.shape = (int)tofu_shape.TOFU_SHAPE_SPHERE;  // an int32_t field naming a tofu_shape, as in C
             d.radius = radius;
             d.spacing = spacing;
             return Build(d);
@@ -76,7 +76,7 @@ namespace Tofu
         public static Mesh Cylinder(double radius, double height, double spacing = 0.0034)
         {
             tofu_mesh_def d = TofuNative.tofu_mesh_def_default();
-            d.shape = tofu_shape.TOFU_SHAPE_CYLINDER;
+            d.shape = (int)tofu_shape.TOFU_SHAPE_CYLINDER;  // an int32_t field naming a tofu_shape, as in C
             d.radius = radius;
             d.height = height;
             d.spacing = spacing;
@@ -153,19 +153,19 @@ namespace Tofu
         public static tofu_tool_def Cylinder(double radius, double length)
         {
             var t = TofuNative.tofu_tool_round_stick();
-            t.shape = tofu_tool_shape.TOFU_TOOL_CYLINDER; t.radius = radius; t.length = length;
+            t.shape = (int)tofu_tool_shape.TOFU_TOOL_CYLINDER; t.radius = radius; t.length = length;
             return t;
         }
         public static tofu_tool_def Box(double width, double depth, double length)
         {
             var t = TofuNative.tofu_tool_square_stick();
-            t.shape = tofu_tool_shape.TOFU_TOOL_BOX; t.width = width; t.depth = depth; t.length = length;
+            t.shape = (int)tofu_tool_shape.TOFU_TOOL_BOX; t.width = width; t.depth = depth; t.length = length;
             return t;
         }
         public static tofu_tool_def Sphere(double radius)
         {
             var t = TofuNative.tofu_tool_round_stick();
-            t.shape = tofu_tool_shape.TOFU_TOOL_SPHERE; t.radius = radius;
+            t.shape = (int)tofu_tool_shape.TOFU_TOOL_SPHERE; t.radius = radius;
             return t;
         }
     }

@@ -26,6 +26,9 @@ int main(void) {
   uint32_t t;
 
   CHECK(tofu_version() == TOFU_VERSION);
+  /* Enum-valued fields are int32_t (their enum named in a comment): 4 bytes whatever the compiler. */
+  CHECK(sizeof(((tofu_mesh_def*)0)->shape) == 4 && sizeof(((tofu_tool_def*)0)->shape) == 4);
+  CHECK(sizeof(((tofu_world_def*)0)->integrator) == 4);
   CHECK(tofu_version() == TOFU_VERSION_MAJOR * 10000 + TOFU_VERSION_MINOR * 100 + TOFU_VERSION_PATCH);
   CHECK(strcmp(tofu_status_string(TOFU_E_UNSTABLE), "TOFU_E_UNSTABLE") == 0);
   CHECK(strcmp(tofu_status_string(TOFU_OK), "TOFU_OK") == 0);

@@ -24,6 +24,7 @@ int main(void) {
   tofu_status s;
 
   CHECK(run.struct_size == sizeof run && run.progress == NULL);
+  CHECK(sizeof(((tofu_scene_info*)0)->motion) == 4); /* an int32_t naming a tofu_scene_motion */
   CHECK(render.struct_size == sizeof render && render.width == 640 && render.height == 480);
   CHECK(rec.struct_size == sizeof rec && rec.rate == 100.0);
   s = tofu_scene_parse(tofu_scene_default_json(), NULL, &scene);

@@ -16,7 +16,10 @@
  *    the rest), and an output struct is written to at most the caller's
  *    struct_size bytes, which then says how many were (0: the whole
  *    struct); under 4 bytes is TOFU_E_INVALID_ARGUMENT;
- *  - destroy functions accept NULL.
+ *  - destroy functions accept NULL;
+ *  - enum-valued fields of structs are int32_t, the enum named in their
+ *    comment (as MuJoCo's mjmodel.h does), so the layout does not depend on
+ *    the compiler's choice of an enum's size; the enums name the values.
  */
 #ifndef TOFU_TOFU_H
 #define TOFU_TOFU_H
@@ -75,7 +78,7 @@ typedef enum tofu_shape {
 
 typedef struct tofu_mesh_def {
   uint32_t struct_size;
-  tofu_shape shape;         /* default TOFU_SHAPE_BOX                       */
+  int32_t shape;            /* tofu_shape (default TOFU_SHAPE_BOX)          */
   double size[3];           /* box extents, m (default 0.03 each)           */
   double radius;            /* sphere / cylinder radius, m (default 0.02)   */
   double height;            /* cylinder height, m (default 0.03)            */
@@ -152,7 +155,7 @@ typedef enum tofu_tool_shape {
    stick occupies 0 <= y <= length. */
 typedef struct tofu_tool_def {
   uint32_t struct_size;
-  tofu_tool_shape shape;
+  int32_t shape;            /* tofu_tool_shape */
   double radius;            /* m */
   double width;             /* m, box extent along local X */
   double depth;             /* m, box extent along local Z */
@@ -245,7 +248,7 @@ typedef struct tofu_world_def {
   uint32_t substeps;        /* s integration steps of tau/s per tick; 0: as
                                many as the stable step needs (paper 1,
                                solid 0), tofu_world_get_def tells how many */
-  tofu_integrator integrator;
+  int32_t integrator;       /* tofu_integrator (paper: EXPONENTIAL)         */
   double gravity[3];        /* m/s^2 (0, -9.81, 0)                          */
   double ground_height;     /* m (0)                                        */
   uint32_t force_filter_window; /* ticks averaged into F_b, eq 7 (5)        */

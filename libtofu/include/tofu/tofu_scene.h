@@ -73,7 +73,7 @@ typedef struct tofu_scene_info {
   tofu_world_def world;        /* material, integrator, tau, features     */
   int has_tool;
   tofu_tool_def tool;          /* points owned by the scene               */
-  tofu_scene_motion motion;
+  int32_t motion;              /* tofu_scene_motion                        */
   const char* device_plugin;   /* motion.plugin, or NULL                  */
   double duration;             /* s, simulated                            */
   uint64_t ticks;              /* duration / time_step, rounded           */

@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "core/abi.h"
-#include "core/enum_value.h"
 #include "core/error.h"
 #include "mesh/mesh.h"
 #include "mesh/mesh_build.h"
@@ -122,7 +121,7 @@ tofu_status build_from_triangles(tofu::meshing::TriangleSoup soup, tofu_status s
 tofu_status build(const tofu_mesh_def& def, tofu_mesh** out) {
   if (tofu_status s = validate_network_fields(def)) return s;
   const Vec3 origin(def.origin[0], def.origin[1], def.origin[2]);
-  switch (tofu::enum_value(def.shape)) {
+  switch (def.shape) {
     case TOFU_SHAPE_BOX: {
       static const char* kSizeName[3] = {"size[0]", "size[1]", "size[2]"};
       for (int a = 0; a < 3; ++a)
@@ -160,7 +159,7 @@ tofu_status build(const tofu_mesh_def& def, tofu_mesh** out) {
       return build_from_triangles(std::move(soup), TOFU_E_INVALID_ARGUMENT, "def->triangles", def, out);
     }
   }
-  return fail(TOFU_E_INVALID_ARGUMENT, "def->shape must be a tofu_shape (0..3), got %d", tofu::enum_value(def.shape));
+  return fail(TOFU_E_INVALID_ARGUMENT, "def->shape must be a tofu_shape (0..3), got %d", def.shape);
 }
 
 tofu_status check_nodes(const double* nodes, size_t node_count) {

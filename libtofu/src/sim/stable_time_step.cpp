@@ -111,7 +111,7 @@ double amplification(tofu_integrator integrator, const Mode& m, double h) {
 // for the unconditionally stable ones and for a network with no live spring.
 double stable_substep(const tofu_world& w) {
   const double unbounded = std::numeric_limits<double>::infinity();
-  const tofu_integrator integrator = w.def.integrator;
+  const auto integrator = tofu_integrator(w.def.integrator);
   if (integrator == TOFU_INTEGRATOR_IMPLICIT_EULER || integrator == TOFU_INTEGRATOR_XPBD) return unbounded;
   const Mode mode = fastest_mode(w);
   if (!(mode.omega2 > 0)) return unbounded;

@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "core/abi.h"
-#include "core/enum_value.h"
 #include "core/error.h"
 
 namespace tofu {
@@ -145,7 +144,7 @@ tofu_status make_tool_shape(const tofu_tool_def* caller_def, std::unique_ptr<Too
   tofu_tool_def used{};  // an older caller's smaller def: the round stick's fields past its struct_size
   if (tofu_status s = read_def(caller_def, tofu_tool_round_stick(), "tofu_tool_def", &used); s != TOFU_OK) return s;
   const tofu_tool_def* def = &used;
-  switch (enum_value(def->shape)) {
+  switch (def->shape) {
     case TOFU_TOOL_CYLINDER:
       if (!positive_finite(def->radius)) return fail(TOFU_E_INVALID_ARGUMENT, "tool.radius must be > 0, got %g", def->radius);
       if (!positive_finite(def->length)) return fail(TOFU_E_INVALID_ARGUMENT, "tool.length must be > 0, got %g", def->length);
@@ -164,7 +163,7 @@ tofu_status make_tool_shape(const tofu_tool_def* caller_def, std::unique_ptr<Too
     case TOFU_TOOL_CONVEX_HULL:
       return make_convex_hull_shape(def->points, def->point_count, out);
   }
-  return fail(TOFU_E_INVALID_ARGUMENT, "tool.shape %d is not a tofu_tool_shape", enum_value(def->shape));
+  return fail(TOFU_E_INVALID_ARGUMENT, "tool.shape %d is not a tofu_tool_shape", def->shape);
 }
 
 }  // namespace tofu

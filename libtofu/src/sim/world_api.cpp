@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "core/abi.h"
-#include "core/enum_value.h"
 #include "core/error.h"
 #include "sim/visible_surface.h"
 #include "sim/world.h"
@@ -36,7 +35,7 @@ double object_mass(const tofu_world& w) {
 tofu_status validate(const tofu_world_def& d) {
   using tofu::fail;
   const tofu_material& m = d.material;
-  const int model = tofu::enum_value(m.model);
+  const int model = m.model;
   if (model != TOFU_MODEL_PAPER && model != TOFU_MODEL_SOLID)
     return fail(TOFU_E_INVALID_ARGUMENT, "material.model %d is neither TOFU_MODEL_PAPER (0) nor TOFU_MODEL_SOLID (1)", model);
   if (!(std::isfinite(m.total_mass) && m.total_mass >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.total_mass must be > 0 kg (or 0: from material.density), got %g", m.total_mass);
@@ -58,16 +57,16 @@ tofu_status validate(const tofu_world_def& d) {
       return fail(TOFU_E_INVALID_ARGUMENT, "material.absolute_damping must be >= 0 1/s, got %g", m.absolute_damping);
     if (!(std::isfinite(m.fracture_length) && m.fracture_length >= 0))
       return fail(TOFU_E_INVALID_ARGUMENT, "material.fracture_length must be >= 0 m (0: no scaling), got %g", m.fracture_length);
-    if (tofu::enum_value(d.integrator) != TOFU_INTEGRATOR_SYMPLECTIC_EULER)
+    if (d.integrator != TOFU_INTEGRATOR_SYMPLECTIC_EULER)
       return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not available with material.model TOFU_MODEL_SOLID: use "
-                  "TOFU_INTEGRATOR_SYMPLECTIC_EULER (docs/material.md says why)", tofu::enum_value(d.integrator));
+                  "TOFU_INTEGRATOR_SYMPLECTIC_EULER (docs/material.md says why)", d.integrator);
   }
   if (!(std::isfinite(m.friction_static) && m.friction_static >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_static must be >= 0, got %g", m.friction_static);
   if (!(std::isfinite(m.friction_dynamic) && m.friction_dynamic >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic must be >= 0, got %g", m.friction_dynamic);
   if (m.friction_dynamic > m.friction_static) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic (%g) must not exceed material.friction_static (%g)", m.friction_dynamic, m.friction_static);
   if (!(finite_positive(d.time_step) && d.time_step <= 1.0)) return fail(TOFU_E_INVALID_ARGUMENT, "time_step must be in (0, 1] s, got %g", d.time_step);
   if (d.substeps > kMaxSubsteps) return fail(TOFU_E_INVALID_ARGUMENT, "substeps must be in [0, %u] (0: as many as the stable step needs), got %u", kMaxSubsteps, d.substeps);
-  if (const int integrator = tofu::enum_value(d.integrator);
+  if (const int integrator = d.integrator;
       integrator < TOFU_INTEGRATOR_EXPONENTIAL || integrator > TOFU_INTEGRATOR_XPBD)
     return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not a tofu_integrator", integrator);
   if (d.solver_iterations > 1000000) return fail(TOFU_E_INVALID_ARGUMENT, "solver_iterations must be <= 1000000 (0: the integrator's default), got %u", d.solver_iterations);
