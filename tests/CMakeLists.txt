@@ -12,6 +12,7 @@ add_executable(tofu_unit_tests
   unit/test_solid_material.cpp
   unit/test_solid_press.cpp
   unit/test_world_bad_input.cpp
+  unit/test_world_cancel.cpp
   unit/test_world_cutting.cpp
   unit/test_world_determinism.cpp
   unit/test_world_equilibrium.cpp

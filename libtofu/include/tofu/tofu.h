@@ -10,8 +10,16 @@
  *  - every fallible call returns a tofu_status; on failure tofu_last_error()
  *    holds a sentence about it and no object has changed;
  *  - definition structs are made by their _default() function, then edited;
- *    each starts with struct_size so the ABI can grow;
- *  - destroy functions accept NULL.
+ *    each starts with struct_size so the ABI can grow: new fields are only
+ *    appended, a def is read as the library's defaults then the caller's
+ *    first struct_size bytes (an older, smaller def gets the defaults for
+ *    the rest), and an output struct is written to at most the caller's
+ *    struct_size bytes, which then says how many were (0: the whole
+ *    struct); under 4 bytes is TOFU_E_INVALID_ARGUMENT;
+ *  - destroy functions accept NULL;
+ *  - enum-valued fields of structs are int32_t, the enum named in their
+ *    comment (as MuJoCo's mjmodel.h does), so the layout does not depend on
+ *    the compiler's choice of an enum's size; the enums name the values.
  */
 #ifndef TOFU_TOFU_H
 #define TOFU_TOFU_H
@@ -43,7 +51,8 @@ typedef enum tofu_status {
   TOFU_E_DEVICE = -7,           /* a haptic device reported a fault        */
   TOFU_E_PLUGIN = -8,           /* a device plugin could not be loaded     */
   TOFU_E_STATE = -9,            /* the call is not valid in this state     */
-  TOFU_E_INTERNAL = -10         /* a fault of the library itself (a bug)   */
+  TOFU_E_INTERNAL = -10,        /* a fault of the library itself (a bug)   */
+  TOFU_E_CANCELLED = -11        /* stopped early by tofu_world_cancel      */
 } tofu_status;
 
 /* MAJOR*10000 + MINOR*100 + PATCH of the library actually loaded. */
@@ -69,7 +78,7 @@ typedef enum tofu_shape {
 
 typedef struct tofu_mesh_def {
   uint32_t struct_size;
-  tofu_shape shape;         /* default TOFU_SHAPE_BOX                       */
+  int32_t shape;            /* tofu_shape (default TOFU_SHAPE_BOX)          */
   double size[3];           /* box extents, m (default 0.03 each)           */
   double radius;            /* sphere / cylinder radius, m (default 0.02)   */
   double height;            /* cylinder height, m (default 0.03)            */
@@ -146,7 +155,7 @@ typedef enum tofu_tool_shape {
    stick occupies 0 <= y <= length. */
 typedef struct tofu_tool_def {
   uint32_t struct_size;
-  tofu_tool_shape shape;
+  int32_t shape;            /* tofu_tool_shape */
   double radius;            /* m */
   double width;             /* m, box extent along local X */
   double depth;             /* m, box extent along local Z */
@@ -229,6 +238,9 @@ typedef struct tofu_material {
                                any spacing (solid 0.0034; 0: no scaling)    */
 } tofu_material;
 
+/* tofu_world_def holds tofu_material by value (and tofu_scene_info holds
+   tofu_world_def): so that the fields after it never move, tofu_material is
+   frozen as it is here, and new parameters are appended to tofu_world_def. */
 typedef struct tofu_world_def {
   uint32_t struct_size;
   tofu_material material;
@@ -236,7 +248,7 @@ typedef struct tofu_world_def {
   uint32_t substeps;        /* s integration steps of tau/s per tick; 0: as
                                many as the stable step needs (paper 1,
                                solid 0), tofu_world_get_def tells how many */
-  tofu_integrator integrator;
+  int32_t integrator;       /* tofu_integrator (paper: EXPONENTIAL)         */
   double gravity[3];        /* m/s^2 (0, -9.81, 0)                          */
   double ground_height;     /* m (0)                                        */
   uint32_t force_filter_window; /* ticks averaged into F_b, eq 7 (5)        */
@@ -287,8 +299,18 @@ TOFU_API tofu_status tofu_world_set_tool_pose(tofu_world* world, const double po
                                               const double orientation[4]);
 TOFU_API tofu_status tofu_world_get_tool_pose(const tofu_world* world, double position[3],
                                               double orientation[4]);
-/* Advance `ticks` fixed ticks of tau. */
+/* Advance `ticks` fixed ticks of tau. On a failure the ticks before the
+   failing one stay done (report.tick counts them). */
 TOFU_API tofu_status tofu_world_step(tofu_world* world, uint32_t ticks);
+/* Ask tofu_world_step to stop: it checks before every tick, and once asked
+   returns TOFU_E_CANCELLED there ("cancelled after K of N ticks"), the
+   ticks before it done and whole, none half done. The request stays until
+   a tofu_world_step takes it: one made while no step runs cancels the next
+   step (even one of 0 ticks) before its first tick. The only call that may
+   be made on a world while another thread steps it; it sets an atomic
+   flag and nothing else, so a signal handler may make it too (on a
+   world that is not NULL). */
+TOFU_API tofu_status tofu_world_cancel(tofu_world* world);
 TOFU_API tofu_status tofu_world_get_report(const tofu_world* world, tofu_step_report* out);
 TOFU_API tofu_status tofu_world_get_def(const tofu_world* world, tofu_world_def* out);
 TOFU_API const tofu_mesh* tofu_world_mesh(const tofu_world* world);

@@ -31,11 +31,13 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
 
+#include "core/abi.h"
 #include "io/h5.h"
 #include "io/h5_image.h"
 #include "io/h5_isolate.h"
@@ -266,13 +268,9 @@ extern "C" tofu_status tofu_recording_create(const char* path, const tofu_world*
   *out = nullptr;
   if (!path || !*path) return fail(TOFU_E_INVALID_ARGUMENT, "path is NULL or empty");
   if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
-  tofu_recording_def d = tofu_recording_def_default();
-  if (def) {
-    if (def->struct_size < sizeof(tofu_recording_def))
-      return fail(TOFU_E_INVALID_ARGUMENT, "def->struct_size is %u, expected %zu: start from tofu_recording_def_default()",
-                  def->struct_size, sizeof(tofu_recording_def));
-    d = *def;
-  }
+  tofu_recording_def d{};  // NULL: the defaults; an older caller's smaller def: the defaults past its size
+  if (tofu_status s = tofu::read_def(def, tofu_recording_def_default(), "tofu_recording_def", &d); s != TOFU_OK)
+    return s;
   if (!(std::isfinite(d.rate) && d.rate >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "rate must be >= 0 frames/s, got %g", d.rate);
   if (d.compression > 9) return fail(TOFU_E_INVALID_ARGUMENT, "compression must be in [0, 9], got %u", d.compression);
   if (d.flush_every < 1) return fail(TOFU_E_INVALID_ARGUMENT, "flush_every must be >= 1 frame");
@@ -462,6 +460,7 @@ struct tofu_recording_reader {
   Handle file;
   Handle frames_group;
   tofu_recording_info info{};
+  std::string note;  // where the frames stop short of those the file declares ("": they do not)
 };
 
 namespace {
@@ -491,13 +490,42 @@ void open_reader(tofu_recording_reader& r) {
   std::vector<hsize_t> dims;
   if (H5Lexists(root, "mesh", H5P_DEFAULT) <= 0) raise(TOFU_E_PARSE, p + ": group /mesh is missing");
   Handle mesh = tofu::h5::group(H5Gopen2(root, "mesh", H5P_DEFAULT));
-  tofu::h5::open_checked(mesh.get(), "rest_positions", H5T_FLOAT, dims, {0, 3}, p);
+  // In a file cut short, the mesh must lie in the bytes that are there
+  // (the zeros past them would read as a mesh).
+  const uint64_t real_end = r.image.bytes.size() - r.image.missing_bytes;
+  const auto within_file = [&](const Handle& d, const char* name) {
+    if (r.image.missing_bytes == 0) return;
+    const auto lost = [&] {
+      raise(TOFU_E_PARSE, p + ": the file is cut short (" + std::to_string(r.image.missing_bytes) +
+                              " bytes before the end its header records) and its /mesh/" + name + " was in them");
+    };
+    Handle dcpl = tofu::h5::plist(H5Dget_create_plist(d.get()));
+    if (H5Pget_layout(dcpl.get()) == H5D_CONTIGUOUS) {
+      const haddr_t at = H5Dget_offset(d.get());
+      if (H5Dget_storage_size(d.get()) > 0 && (at == HADDR_UNDEF || at + H5Dget_storage_size(d.get()) > real_end))
+        lost();
+    } else if (H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {  // the mesh's chunks run along its first dimension
+      hsize_t chunk[2] = {0, 0}, coord[2] = {0, 0};
+      if (H5Pget_chunk(dcpl.get(), 2, chunk) < 1 || chunk[0] == 0) lost();
+      for (hsize_t k = 0; k < dims[0]; k += chunk[0]) {
+        coord[0] = k;
+        unsigned mask = 0;
+        haddr_t at = HADDR_UNDEF;
+        hsize_t size = 0;
+        if (H5Dget_chunk_info_by_coord(d.get(), coord, &mask, &at, &size) < 0 || at == HADDR_UNDEF ||
+            at + size > real_end)
+          lost();
+      }
+    }
+  };
+  within_file(tofu::h5::open_checked(mesh.get(), "rest_positions", H5T_FLOAT, dims, {0, 3}, p), "rest_positions");
   i.node_count = size_t(dims[0]);
-  tofu::h5::open_checked(mesh.get(), "springs", H5T_INTEGER, dims, {0, 2}, p);
+  within_file(tofu::h5::open_checked(mesh.get(), "springs", H5T_INTEGER, dims, {0, 2}, p), "springs");
   i.spring_count = size_t(dims[0]);
-  tofu::h5::open_checked(mesh.get(), "tets", H5T_INTEGER, dims, {0, 4}, p);
+  within_file(tofu::h5::open_checked(mesh.get(), "tets", H5T_INTEGER, dims, {0, 4}, p), "tets");
   i.tet_count = size_t(dims[0]);
-  tofu::h5::open_checked(mesh.get(), "surface_flags", H5T_INTEGER, dims, {i.node_count}, p);
+  within_file(tofu::h5::open_checked(mesh.get(), "surface_flags", H5T_INTEGER, dims, {i.node_count}, p),
+              "surface_flags");
   if (H5Lexists(root, "frames", H5P_DEFAULT) <= 0) raise(TOFU_E_PARSE, p + ": group /frames is missing");
   r.frames_group = tofu::h5::group(H5Gopen2(root, "frames", H5P_DEFAULT));
   const hid_t g = r.frames_group.get();
@@ -621,31 +649,147 @@ struct FrameReader {
   }
 };
 
+// The frames of a writer that was killed (docs/reliability.md): the datasets
+// may declare frames whose compressed chunks were never written whole, or
+// were extended for a frame that was never written at all (its tick is the
+// fill value 0). The reader gives the frames before the first such one.
+class IntactFrames {
+ public:
+  explicit IntactFrames(const tofu_recording_reader& r) : r_(r), frames_(r) {}
+
+  // Frames [0, K) of the first `limit` that every series reads, with
+  // ticks that never go down; *note says why K stops short ("" if not).
+  uint64_t count(uint64_t limit, std::string* note) {
+    const uint64_t total = std::min<uint64_t>(limit, r_.info.frame_count);
+    size_t widest = 1;
+    for (const SeriesReader* s : all()) widest = std::max(widest, row_bytes(*s));
+    // One block of frames for every series, of up to 1 MiB of the widest
+    // (a row at a time, an hour's recording would take a minute to open).
+    const uint64_t per = std::max<uint64_t>(1, (uint64_t(1) << 20) / widest);
+    for (uint64_t k = 0; k < total; k += per) {
+      const uint64_t n = std::min<uint64_t>(per, total - k);
+      const uint64_t tick_before = last_tick_;
+      if (reads(k, n, note)) continue;
+      // The block holds the first bad frame: the longest good start of it.
+      uint64_t good = 0, bad = n;
+      std::string why = *note;
+      while (bad - good > 1) {
+        const uint64_t mid = good + (bad - good) / 2;
+        std::string w;
+        last_tick_ = tick_before;
+        if (reads(k, mid, &w))
+          good = mid;
+        else
+          bad = mid, why = w;
+      }
+      const uint64_t intact = k + good;
+      *note = describe(intact, why);
+      return intact;
+    }
+    note->clear();
+    return total;
+  }
+
+  // The sentence for frames that stop at `intact` of those declared.
+  std::string describe(uint64_t intact, const std::string& why) const {
+    char b[200];
+    std::snprintf(b, sizeof b, "frames %llu to %llu of the %llu the file declares cannot be read intact, ",
+                  (unsigned long long)intact, (unsigned long long)(r_.info.frame_count - 1),
+                  (unsigned long long)r_.info.frame_count);
+    return r_.path + ": " + b + "the reader gives the " + std::to_string(intact) + " before them (a writer killed "
+           "mid-run?): " + why;
+  }
+
+ private:
+  std::vector<const SeriesReader*> all() const {
+    return {&frames_.time,          &frames_.tick,         &frames_.positions, &frames_.alive,
+            &frames_.tool_position, &frames_.tool_orientation, &frames_.force, &frames_.filtered};
+  }
+  static size_t row_bytes(const SeriesReader& s) {
+    size_t row = H5Tget_size(s.mem_type);
+    for (hsize_t x : s.inner) row *= size_t(x);
+    return row;
+  }
+
+  // Whether frames [first, first + n) read from every series, ticks in order.
+  bool reads(uint64_t first, uint64_t n, std::string* why) {
+    if (n == 0) return true;
+    try {
+      for (const SeriesReader* s : all()) {
+        const size_t row = row_bytes(*s);
+        block_.resize(size_t(n) * row);
+        if (row > 0) s->read(first, n, block_.data(), r_.path);
+        if (s != &frames_.tick) continue;
+        for (uint64_t j = 0; j < n; ++j) {
+          uint64_t t;
+          std::memcpy(&t, block_.data() + 8 * j, 8);
+          if (first + j > 0 && t < last_tick_) {
+            *why = "frame " + std::to_string(first + j) + " has tick " + std::to_string(t) + ", below the " +
+                   std::to_string(last_tick_) + " of the frame before (never written)";
+            return false;
+          }
+          last_tick_ = t;
+        }
+      }
+    } catch (const tofu::h5::Error& e) {
+      *why = e.message;
+      return false;
+    }
+    return true;
+  }
+
+  const tofu_recording_reader& r_;
+  const FrameReader frames_;
+  std::vector<unsigned char> block_;
+  uint64_t last_tick_ = 0;
+};
+
 // In the child: everything a reader can later be asked for: the mesh, and
-// every frame of every series through the same datasets, chunks and
-// filters as read_frame, in blocks of up to 1 MiB (a row at a time, an
-// hour's recording would take a minute to open).
-void read_everything(tofu_recording_reader& r) {
+// the first `limit` frames of every series through the same datasets,
+// chunks and filters as read_frame. Returns how many of them are intact.
+uint64_t read_everything(tofu_recording_reader& r, uint64_t limit, std::string* note) {
   open_reader(r);
   const tofu_recording_info& i = r.info;
   std::vector<double> rest(3 * i.node_count);
   std::vector<uint32_t> springs(2 * i.spring_count), tets(4 * i.tet_count);
   std::vector<uint8_t> flags(i.node_count);
   read_mesh_into(r, rest.data(), springs.data(), tets.data(), flags.data());
-  const FrameReader frames(r);
-  const SeriesReader* all[] = {&frames.time,          &frames.tick,  &frames.positions, &frames.alive,
-                               &frames.tool_position, &frames.tool_orientation, &frames.force, &frames.filtered};
-  std::vector<unsigned char> block;
-  for (const SeriesReader* s : all) {
-    size_t row = H5Tget_size(s->mem_type);
-    for (hsize_t x : s->inner) row *= size_t(x);
-    const hsize_t per = std::max<hsize_t>(1, (hsize_t(1) << 20) / std::max<size_t>(row, 1));
-    for (uint64_t k = 0; k < i.frame_count; k += per) {
-      const hsize_t n = std::min<hsize_t>(per, i.frame_count - k);
-      block.resize(size_t(n) * row);
-      if (row > 0) s->read(k, n, block.data(), r.path);
+  return IntactFrames(r).count(limit, note);
+}
+
+// The frames the host may read: those a child read intact. A child that
+// died (libhdf5 crashed on a damaged chunk) is asked again for fewer
+// frames, bisecting for the longest start it reads through; one that dies
+// before any frame means the file is damaged where it cannot be read at all.
+uint64_t checked_frames(tofu_recording_reader& r, std::string* note) {
+  const uint64_t bytes = r.image.bytes.size();
+  const auto child = [&](uint64_t limit, std::string* n, std::string* died) {
+    return tofu::h5::count_in_child(
+        r.path, bytes, [&](std::string* m) { return read_everything(r, limit, m); }, n, died);
+  };
+  std::string died;
+  const uint64_t all = child(UINT64_MAX, note, &died);
+  if (died.empty()) return all;
+  std::string ignored;
+  child(0, &ignored, nullptr);  // raises if the child dies before the frames
+  open_reader(r);               // safe now: a child did the same
+  uint64_t good = 0, bad = r.info.frame_count;
+  std::string last_death = died;
+  while (bad - good > 1) {
+    const uint64_t mid = good + (bad - good) / 2;
+    std::string n, d;
+    const uint64_t k = child(mid, &n, &d);
+    if (!d.empty()) {
+      bad = mid, last_death = d;
+    } else if (k < mid) {  // a clean stop before the crash: that is where the frames end
+      *note = n;
+      return k;
+    } else {
+      good = mid;
     }
   }
+  *note = IntactFrames(r).describe(good, last_death);  // describe reads nothing
+  return good;
 }
 
 }  // namespace
@@ -658,9 +802,18 @@ extern "C" tofu_status tofu_recording_open(const char* path, tofu_recording_read
   TOFU_H5_BEGIN
   auto r = std::make_unique<tofu_recording_reader>();
   r->path = path;
-  r->image = tofu::h5::load_image(path);
-  tofu::h5::check_in_child(r->path, r->image.bytes.size(), [&] { read_everything(*r); });
+  r->image = tofu::h5::load_image(path, true);
+  std::string note;
+  const uint64_t intact = checked_frames(*r, &note);
+  if (r->image.missing_bytes > 0) {
+    const std::string frames = note.empty() ? " (every frame read)" : "; " + note.substr(r->path.size() + 2);
+    note = r->path + ": the file is cut short, " + std::to_string(r->image.missing_bytes) +
+           " bytes before the end its header records" + frames;
+  }
   open_reader(*r);
+  r->info.frames_in_file = r->info.frame_count;
+  r->info.frame_count = std::min(r->info.frame_count, intact);
+  r->note = note;
   *out = r.release();
   return TOFU_OK;
   TOFU_H5_END
@@ -673,9 +826,17 @@ extern "C" void tofu_recording_reader_close(tofu_recording_reader* r) {
 
 extern "C" tofu_status tofu_recording_get_info(const tofu_recording_reader* r, tofu_recording_info* out) {
   if (!r) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "reader is NULL");
-  if (!out) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  *out = r->info;
-  return TOFU_OK;
+  // A caller that leaves struct_size 0 (zero-initialised) gets the whole
+  // struct, as before it grew; one that sets it gets at most that many bytes.
+  if (tofu::caller_struct_size(out) == 0) {
+    *out = r->info;
+    return TOFU_OK;
+  }
+  return tofu::write_out(r->info, "tofu_recording_info", out);
+}
+
+extern "C" const char* tofu_recording_reader_note(const tofu_recording_reader* r) {
+  return r ? r->note.c_str() : "";
 }
 
 extern "C" tofu_status tofu_recording_read_mesh(const tofu_recording_reader* r, double* rest_positions,
@@ -692,13 +853,21 @@ extern "C" tofu_status tofu_recording_read_frame(const tofu_recording_reader* r,
   using tofu::fail;
   if (!r) return fail(TOFU_E_INVALID_ARGUMENT, "reader is NULL");
   if (!f) return fail(TOFU_E_INVALID_ARGUMENT, "frame is NULL");
-  if (f->struct_size < sizeof(tofu_recording_frame))
-    return fail(TOFU_E_INVALID_ARGUMENT, "frame->struct_size is %u, expected %zu", f->struct_size, sizeof(tofu_recording_frame));
+  // In and out: the caller's arrays from its first struct_size bytes (an
+  // older, smaller frame has NULL for what it does not know), and the
+  // values back into at most those bytes.
+  tofu_recording_frame v{};
+  if (tofu::caller_struct_size(f) < sizeof(uint32_t))
+    return fail(TOFU_E_INVALID_ARGUMENT, "frame->struct_size is %u: set it to sizeof(tofu_recording_frame)",
+                tofu::caller_struct_size(f));
+  tofu_recording_frame none{};
+  none.struct_size = sizeof none;
+  if (tofu_status s = tofu::read_def(f, none, "tofu_recording_frame", &v); s != TOFU_OK) return s;
   if (index >= r->info.frame_count)
     return fail(TOFU_E_INVALID_ARGUMENT, "frame %llu does not exist: the recording has %llu",
                 (unsigned long long)index, (unsigned long long)r->info.frame_count);
   TOFU_H5_BEGIN
-  FrameReader(*r).read_frame(r->path, index, f);
-  return TOFU_OK;
+  FrameReader(*r).read_frame(r->path, index, &v);
+  return tofu::write_out(v, "tofu_recording_frame", f);
   TOFU_H5_END
 }

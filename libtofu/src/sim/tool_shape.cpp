@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/enum_value.h"
+#include "core/abi.h"
 #include "core/error.h"
 
 namespace tofu {
@@ -139,12 +139,12 @@ Eigen::Vector3d ToolShape::exit_point(const Eigen::Vector3d& inside,
   return out;
 }
 
-tofu_status make_tool_shape(const tofu_tool_def* def, std::unique_ptr<ToolShape>* out) {
-  if (!def) return fail(TOFU_E_INVALID_ARGUMENT, "tool def is NULL");
-  if (def->struct_size < sizeof(tofu_tool_def))
-    return fail(TOFU_E_INVALID_ARGUMENT, "tool def struct_size %u is smaller than %zu: make it with a tofu_tool_* function",
-                def->struct_size, sizeof(tofu_tool_def));
-  switch (enum_value(def->shape)) {
+tofu_status make_tool_shape(const tofu_tool_def* caller_def, std::unique_ptr<ToolShape>* out) {
+  if (!caller_def) return fail(TOFU_E_INVALID_ARGUMENT, "tool def is NULL");
+  tofu_tool_def used{};  // an older caller's smaller def: the round stick's fields past its struct_size
+  if (tofu_status s = read_def(caller_def, tofu_tool_round_stick(), "tofu_tool_def", &used); s != TOFU_OK) return s;
+  const tofu_tool_def* def = &used;
+  switch (def->shape) {
     case TOFU_TOOL_CYLINDER:
       if (!positive_finite(def->radius)) return fail(TOFU_E_INVALID_ARGUMENT, "tool.radius must be > 0, got %g", def->radius);
       if (!positive_finite(def->length)) return fail(TOFU_E_INVALID_ARGUMENT, "tool.length must be > 0, got %g", def->length);
@@ -163,7 +163,7 @@ tofu_status make_tool_shape(const tofu_tool_def* def, std::unique_ptr<ToolShape>
     case TOFU_TOOL_CONVEX_HULL:
       return make_convex_hull_shape(def->points, def->point_count, out);
   }
-  return fail(TOFU_E_INVALID_ARGUMENT, "tool.shape %d is not a tofu_tool_shape", enum_value(def->shape));
+  return fail(TOFU_E_INVALID_ARGUMENT, "tool.shape %d is not a tofu_tool_shape", def->shape);
 }
 
 }  // namespace tofu

@@ -3,6 +3,7 @@
 // integrate_*, reaction, energy; tick.cpp runs them in order.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -139,6 +140,10 @@ struct tofu_world {
   uint32_t force_history_count = 0;
   uint32_t force_history_head = 0;
 
+  // Set by tofu_world_cancel (any thread, a signal handler), taken by the
+  // next check between ticks of tofu_world_step.
+  std::atomic<bool> cancel_requested{false};
+
   tofu_step_report report{};
   tofu::Snapshot before_tick;  // for the rollback of a rejected tick
   // Energy the tool and the ground put in during this tick (contact.cpp),
@@ -147,6 +152,10 @@ struct tofu_world {
   double elastic_energy = 0;  // of the live springs at the end of the last tick, J
   double energy_budget = 0;   // kinetic + elastic at creation/set_state + all put in since, J
   double energy_floor = 0;    // gains below this never count: 1e-6 (M |g| L + k L^2), J
+  // The object's size: the diagonal of its rest positions' bounding box, m.
+  // Parts of it moving apart by more than this in one tick have flown off
+  // (the tick guard's kinematic test, tick.cpp).
+  double object_size = 0;
 
   // The visible surface's buffers (sim/visible_surface.cpp), made by the
   // first tofu_world_surface call, only with TOFU_FEATURE_RENDER_GEOMETRY.

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <limits>
 
-#include "core/enum_value.h"
+#include "core/abi.h"
 #include "core/error.h"
 #include "sim/visible_surface.h"
 #include "sim/world.h"
@@ -16,6 +16,16 @@ bool finite_positive(double v) { return std::isfinite(v) && v > 0; }
 constexpr uint32_t kMaxSubsteps = 100000;
 
 // kg: total_mass, or density times the mesh's volume.
+// The diagonal of the rest positions' bounding box, m.
+double rest_diagonal(const tofu_mesh& mesh) {
+  double lo[3], hi[3];
+  for (int d = 0; d < 3; ++d) lo[d] = hi[d] = mesh.rest_positions.empty() ? 0.0 : mesh.rest_positions[d];
+  for (size_t k = 0; k < mesh.rest_positions.size(); ++k)
+    lo[k % 3] = std::min(lo[k % 3], mesh.rest_positions[k]), hi[k % 3] = std::max(hi[k % 3], mesh.rest_positions[k]);
+  return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
 double object_mass(const tofu_world& w) {
   const tofu_material& m = w.def.material;
   return m.total_mass > 0 ? m.total_mass : m.density * w.mesh->volume;
@@ -25,7 +35,7 @@ double object_mass(const tofu_world& w) {
 tofu_status validate(const tofu_world_def& d) {
   using tofu::fail;
   const tofu_material& m = d.material;
-  const int model = tofu::enum_value(m.model);
+  const int model = m.model;
   if (model != TOFU_MODEL_PAPER && model != TOFU_MODEL_SOLID)
     return fail(TOFU_E_INVALID_ARGUMENT, "material.model %d is neither TOFU_MODEL_PAPER (0) nor TOFU_MODEL_SOLID (1)", model);
   if (!(std::isfinite(m.total_mass) && m.total_mass >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.total_mass must be > 0 kg (or 0: from material.density), got %g", m.total_mass);
@@ -47,16 +57,16 @@ tofu_status validate(const tofu_world_def& d) {
       return fail(TOFU_E_INVALID_ARGUMENT, "material.absolute_damping must be >= 0 1/s, got %g", m.absolute_damping);
     if (!(std::isfinite(m.fracture_length) && m.fracture_length >= 0))
       return fail(TOFU_E_INVALID_ARGUMENT, "material.fracture_length must be >= 0 m (0: no scaling), got %g", m.fracture_length);
-    if (tofu::enum_value(d.integrator) != TOFU_INTEGRATOR_SYMPLECTIC_EULER)
+    if (d.integrator != TOFU_INTEGRATOR_SYMPLECTIC_EULER)
       return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not available with material.model TOFU_MODEL_SOLID: use "
-                  "TOFU_INTEGRATOR_SYMPLECTIC_EULER (docs/material.md says why)", tofu::enum_value(d.integrator));
+                  "TOFU_INTEGRATOR_SYMPLECTIC_EULER (docs/material.md says why)", d.integrator);
   }
   if (!(std::isfinite(m.friction_static) && m.friction_static >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_static must be >= 0, got %g", m.friction_static);
   if (!(std::isfinite(m.friction_dynamic) && m.friction_dynamic >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic must be >= 0, got %g", m.friction_dynamic);
   if (m.friction_dynamic > m.friction_static) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic (%g) must not exceed material.friction_static (%g)", m.friction_dynamic, m.friction_static);
   if (!(finite_positive(d.time_step) && d.time_step <= 1.0)) return fail(TOFU_E_INVALID_ARGUMENT, "time_step must be in (0, 1] s, got %g", d.time_step);
   if (d.substeps > kMaxSubsteps) return fail(TOFU_E_INVALID_ARGUMENT, "substeps must be in [0, %u] (0: as many as the stable step needs), got %u", kMaxSubsteps, d.substeps);
-  if (const int integrator = tofu::enum_value(d.integrator);
+  if (const int integrator = d.integrator;
       integrator < TOFU_INTEGRATOR_EXPONENTIAL || integrator > TOFU_INTEGRATOR_XPBD)
     return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not a tofu_integrator", integrator);
   if (d.solver_iterations > 1000000) return fail(TOFU_E_INVALID_ARGUMENT, "solver_iterations must be <= 1000000 (0: the integrator's default), got %u", d.solver_iterations);
@@ -148,15 +158,16 @@ extern "C" tofu_world_def tofu_world_def_default(void) {
   return d;
 }
 
-extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world_def* def,
+extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world_def* caller_def,
                                          tofu_world** out) {
   using tofu::fail;
   if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
   if (!mesh) return fail(TOFU_E_INVALID_ARGUMENT, "mesh is NULL");
-  if (!def) return fail(TOFU_E_INVALID_ARGUMENT, "def is NULL: start from tofu_world_def_default()");
-  if (def->struct_size < sizeof(tofu_world_def))
-    return fail(TOFU_E_INVALID_ARGUMENT, "def.struct_size %u is smaller than %zu: start from tofu_world_def_default()",
-                def->struct_size, sizeof(tofu_world_def));
+  if (!caller_def) return fail(TOFU_E_INVALID_ARGUMENT, "def is NULL: start from tofu_world_def_default()");
+  tofu_world_def used{};  // an older caller's smaller def: the defaults past its struct_size
+  if (tofu_status s = tofu::read_def(caller_def, tofu_world_def_default(), "tofu_world_def", &used); s != TOFU_OK)
+    return s;
+  const tofu_world_def* def = &used;
   if (tofu_status s = validate(*def); s != TOFU_OK) return s;
   // The spring pass addresses its records (4 doubles per spring) by 32-bit offsets.
   if (mesh->spring_count() >= (size_t(1) << 30))
@@ -230,6 +241,7 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
     }
   }
   w->force_history.assign(3 * size_t(def->force_filter_window), 0.0);
+  w->object_size = rest_diagonal(*mesh);
   // Every node may be held at once: reserving that keeps the tick free of
   // allocation (and the rollback copy the same size).
   w->contacts.reserve(n);
@@ -327,25 +339,31 @@ extern "C" tofu_status tofu_world_get_tool_pose(const tofu_world* w, double posi
 extern "C" tofu_status tofu_world_step(tofu_world* w, uint32_t ticks) {
   if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
   TOFU_GUARD_BEGIN
-  for (uint32_t t = 0; t < ticks; ++t) {
+  for (uint32_t t = 0;; ++t) {
+    if (w->cancel_requested.load(std::memory_order_relaxed) && w->cancel_requested.exchange(false))
+      return tofu::fail(TOFU_E_CANCELLED, "tofu_world_step cancelled after %u of %u ticks (tofu_world_cancel)", t,
+                        ticks);
+    if (t == ticks) return TOFU_OK;
     if (tofu_status s = tofu::tick(*w); s != TOFU_OK) return s;
   }
-  return TOFU_OK;
   TOFU_GUARD_END
+}
+
+extern "C" tofu_status tofu_world_cancel(tofu_world* w) {
+  static_assert(std::atomic<bool>::is_always_lock_free, "a signal handler may cancel");
+  if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  w->cancel_requested.store(true);
+  return TOFU_OK;
 }
 
 extern "C" tofu_status tofu_world_get_report(const tofu_world* w, tofu_step_report* out) {
   if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
-  if (!out) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  *out = w->report;
-  return TOFU_OK;
+  return tofu::write_out_or_whole(w->report, "tofu_step_report", out);
 }
 
 extern "C" tofu_status tofu_world_get_def(const tofu_world* w, tofu_world_def* out) {
   if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
-  if (!out) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  *out = w->def;
-  return TOFU_OK;
+  return tofu::write_out_or_whole(w->def, "tofu_world_def", out);
 }
 
 extern "C" const tofu_mesh* tofu_world_mesh(const tofu_world* w) { return w ? w->mesh : nullptr; }
@@ -410,9 +428,9 @@ extern "C" tofu_status tofu_world_get_tet_stats(const tofu_world* w, tofu_tet_st
   using tofu::fail;
   if (!w) return fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
   if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
-  if (out->struct_size < sizeof(tofu_tet_stats))
-    return fail(TOFU_E_INVALID_ARGUMENT, "out->struct_size %u is smaller than %zu: set it to sizeof(tofu_tet_stats)",
-                out->struct_size, sizeof(tofu_tet_stats));
+  if (tofu::caller_struct_size(out) < sizeof(uint32_t))
+    return fail(TOFU_E_INVALID_ARGUMENT, "tofu_tet_stats.struct_size is %u: set it to sizeof(tofu_tet_stats)",
+                tofu::caller_struct_size(out));
   const tofu_mesh& mesh = *w->mesh;
   const double* x = w->positions.data();
   const double* x0 = mesh.rest_positions.data();
@@ -430,6 +448,5 @@ extern "C" tofu_status tofu_world_get_tet_stats(const tofu_world* w, tofu_tet_st
     rest += tofu::tet_volume(x0 + 3 * size_t(n[0]), x0 + 3 * size_t(n[1]), x0 + 3 * size_t(n[2]), x0 + 3 * size_t(n[3]));
   }
   r.intact_volume_ratio = rest > 0 ? now / rest : 1.0;
-  *out = r;
-  return TOFU_OK;
+  return tofu::write_out(r, "tofu_tet_stats", out);
 }
