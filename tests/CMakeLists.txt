@@ -21,6 +21,7 @@ add_executable(tofu_unit_tests
   unit/test_world_free_node.cpp
   unit/test_world_guard.cpp
   unit/test_world_press.cpp
+  unit/test_world_profile.cpp
   unit/test_world_spring_pair.cpp
   unit/test_world_surface.cpp
   unit/test_world_tool.cpp)

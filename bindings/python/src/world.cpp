@@ -361,6 +361,11 @@ void bind_world(py::module_& m) {
       .def_readonly("kinetic_energy", &tofu_step_report::kinetic_energy, "J (Feature.ENERGY, else 0)")
       .def_readonly("potential_energy", &tofu_step_report::potential_energy,
                     "J: springs + gravity about y = 0 (Feature.ENERGY, else 0)")
+      .def_readonly("time_contacts", &tofu_step_report::time_contacts, "s of wall time: the tool's move and its contacts")
+      .def_readonly("time_substeps", &tofu_step_report::time_substeps, "s of wall time: the integrator's substeps")
+      .def_readonly("time_closing_pass", &tofu_step_report::time_closing_pass,
+                    "s of wall time: the cuts, the forces and the energy")
+      .def_readonly("time_guard", &tofu_step_report::time_guard, "s of wall time: the rollback copy and the tests")
       .def(
           "as_dict",
           [](const tofu_step_report& r) {
@@ -371,7 +376,7 @@ void bind_world(py::module_& m) {
                             "springs_alive"_a = r.springs_alive, "kinetic_energy"_a = r.kinetic_energy,
                             "potential_energy"_a = r.potential_energy);
           },
-          "The fields as a dict.")
+          "The fields as a dict (the results: not the stage times).")
       .def("__repr__", [](const tofu_step_report& r) {
         return "Report(time=" + fmt(r.time) + ", tick=" + std::to_string(r.tick) + ", tool_force=(" +
                fmt(r.tool_force[0]) + ", " + fmt(r.tool_force[1]) + ", " + fmt(r.tool_force[2]) +

@@ -279,6 +279,13 @@ typedef struct tofu_step_report {
   size_t springs_alive;
   double kinetic_energy;           /* J (TOFU_FEATURE_ENERGY, else 0)       */
   double potential_energy;         /* J: springs + gravity about y = 0      */
+  /* Where the last tick's time went, s of wall time (steady clock), as
+     Box2D's b2Profile and MuJoCo's mjData.timer: for profiling, not for
+     results (0 before the first tick; docs/architecture.md, one tick). */
+  double time_contacts;            /* the tool's move and its contacts      */
+  double time_substeps;            /* the integrator's substeps             */
+  double time_closing_pass;        /* the cuts, the forces and the energy   */
+  double time_guard;               /* the rollback copy and the tests       */
 } tofu_step_report;
 
 /* The model a user gets without choosing (docs/material.md). */

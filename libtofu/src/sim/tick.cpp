@@ -13,6 +13,7 @@
 // A tick that goes non-finite, flies apart (check_flying_off below, every
 // integrator), or gains energy nothing put in (check_energy) is rejected and
 // rolled back whole: TOFU_E_UNSTABLE.
+#include <chrono>
 #include <cmath>
 
 #include "core/error.h"
@@ -162,9 +163,29 @@ tofu_status check_energy(tofu_world& w, const tofu_step_report& before, double e
 
 }  // namespace
 
+namespace {
+
+// Seconds since the last lap, for the report's stage times.
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
 tofu_status tick(tofu_world& w) {
+  Stopwatch clock;
   save(w, w.before_tick);
   const tofu_step_report report_before = w.report;
+  double guard_time = clock.lap();
 
   w.energy_from_bodies = 0;
   const double elastic_before = w.elastic_energy;
@@ -178,6 +199,7 @@ tofu_status tick(tofu_world& w) {
     compute_solid_forces(w, false);
   }
   update_contacts(w, tool_from);  // lists the nodes it moves in w.moved_nodes
+  const double contacts_time = clock.lap();
 
   bool any_sliding = false;
   for (const Contact& c : w.contacts) any_sliding |= c.hold == kSliding;
@@ -189,6 +211,8 @@ tofu_status tick(tofu_world& w) {
     }
     if (any_sliding) project_sliding_contacts(w);
   }
+
+  const double substeps_time = clock.lap();
 
   // Step 4 and the energy in one pass over the springs, which for the
   // explicit integrators also leaves the next tick's eq 5.
@@ -215,6 +239,7 @@ tofu_status tick(tofu_world& w) {
   // With the energy on, its sums touch every position and velocity, and a
   // non-finite one makes them non-finite: the arrays are scanned only then.
   if (energy) update_energy(w, elastic);
+  const double closing_time = clock.lap();
   if (!energy || !std::isfinite(w.report.kinetic_energy + w.report.potential_energy)) {
     const long bad_x = first_non_finite(w.positions), bad_v = first_non_finite(w.velocities);
     if (bad_x >= 0 || bad_v >= 0) {
@@ -237,6 +262,7 @@ tofu_status tick(tofu_world& w) {
     return guard;
   }
 
+  guard_time += clock.lap();
   tofu_step_report& r = w.report;
   update_reaction_force(w, w.solid || ((cutting || energy) && explicit_forces));
   r.ground_contact_count = 0;
@@ -245,6 +271,10 @@ tofu_status tick(tofu_world& w) {
   r.springs_alive -= cut;
   r.tick += 1;
   r.time = double(r.tick) * w.def.time_step;
+  r.time_contacts = contacts_time + clock.lap();  // the reaction force is the contacts' too
+  r.time_substeps = substeps_time;
+  r.time_closing_pass = closing_time;
+  r.time_guard = guard_time;
   return TOFU_OK;
 }
 

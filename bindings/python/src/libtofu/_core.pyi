@@ -330,6 +330,18 @@ class Report:
     def kinetic_energy(self) -> float: ...
     @property
     def potential_energy(self) -> float: ...
+    @property
+    def time_contacts(self) -> float:
+        """s of wall time: the tool's move and its contacts"""
+    @property
+    def time_substeps(self) -> float:
+        """s of wall time: the integrator's substeps"""
+    @property
+    def time_closing_pass(self) -> float:
+        """s of wall time: the cuts, the forces and the energy"""
+    @property
+    def time_guard(self) -> float:
+        """s of wall time: the rollback copy and the tests"""
     def as_dict(self) -> Dict[str, Any]: ...
 
 class World:
