@@ -1,6 +1,6 @@
 # Benchmarks (Google Benchmark); bench/run_all.sh (or `make bench`)
 # runs them all and prints the table. See docs/performance.md.
-add_library(tofu_bench_common STATIC scenes.cpp reference_loop.cpp)
+add_library(tofu_bench_common STATIC scenes.cpp reference_loop.cpp floor_kernel.cpp)
 target_link_libraries(tofu_bench_common PUBLIC tofu::tofu PRIVATE tofu_warnings)
 
 add_executable(tofu_bench bench_tick.cpp)
@@ -47,7 +47,7 @@ add_subdirectory(accuracy)
 # overruns): the targets the test suite does not assert.
 if(TARGET tofu_device_simulated)
   add_executable(tofu_bench_runner bench_runner.cpp)
-  target_link_libraries(tofu_bench_runner PRIVATE tofu::tofu benchmark::benchmark Threads::Threads tofu_warnings)
+  target_link_libraries(tofu_bench_runner PRIVATE tofu_bench_common benchmark::benchmark Threads::Threads tofu_warnings)
   target_compile_definitions(tofu_bench_runner PRIVATE TOFU_BENCH_PLUGIN_DIR="${TOFU_PLUGIN_BUILD_DIR}")
   add_dependencies(tofu_bench_runner tofu_device_simulated)
 endif()

@@ -6,6 +6,18 @@
 //                            wall time per iteration, with a renderer-like
 //                            reader taking snapshots every 300 us
 //
+//   servo/cube_press/<ms>    the same world and press driven by a plain servo
+//                            loop on this thread (sleep to the next 1 ms
+//                            deadline, set the stick's pose, step one tick),
+//                            each tick timed: its p50/p99/max
+//
+// Both then run the same world hot (ticks back to back, caches warm):
+// hot_tick_mean_us, and the servo loop's tick as a multiple of it
+// ("tick x hot" for the runner's mean tick, which also reads and writes the
+// device and publishes a snapshot; "p99 x hot" and "mean x hot" for the
+// servo loop). The gap is what sleeping between ticks costs: cold caches,
+// a core woken up.
+//
 // Counters: achieved_rate_hz, jitter_p50_us / _p99_us / _max_us (|period -
 // nominal|), tick_mean_us / tick_max_us (work per tick), overruns and
 // missed_periods per second, snapshots taken, realtime (1 if SCHED_FIFO was
@@ -27,10 +39,42 @@
 #include <thread>
 #include <vector>
 
+#include "scenes.h"
 #include "tofu/tofu.h"
 #include "tofu/tofu_device.h"
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double us_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+// The world's tick run hot: the stick held where it is, ticks back to back;
+// the fastest of 5 batches of 200 ticks (after 50 to warm), in us a tick.
+double hot_tick_mean_us(tofu_world* world) {
+  double pos[3], rot[4];
+  tofu_world_get_tool_pose(world, pos, rot);
+  auto tick = [&] {
+    tofu_world_set_tool_pose(world, pos, rot);
+    tofu_world_step(world, 1);
+  };
+  for (int i = 0; i < 50; ++i) tick();
+  double best = 1e30;
+  for (int b = 0; b < 5; ++b) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < 200; ++i) tick();
+    best = std::min(best, us_between(t0, Clock::now()) / 200);
+  }
+  return best;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
+}
 
 const char* kPress =
     R"({"mode": "script", "press": {"start": [0, 0.031, 0], "speed": 0.001, "depth": 0.031}})";
@@ -44,7 +88,7 @@ void BM_RunnerCubePress(benchmark::State& state) {
     return;
   }
   tofu_runner_stats sum{};
-  double p50 = 0, p99 = 0, jmax = 0, tmax = 0, tmean = 0, seconds = 0;
+  double p50 = 0, p99 = 0, jmax = 0, tmax = 0, tmean = 0, seconds = 0, hot = 0;
   int snapshots = 0, realtime = 0;
   for (auto _ : state) {
     tofu_world_def wd = tofu_world_def_paper();
@@ -82,6 +126,7 @@ void BM_RunnerCubePress(benchmark::State& state) {
     reader.join();
     tofu_runner_destroy(runner);
     tofu_device_close(dev);
+    hot += hot_tick_mean_us(world);  // the same world, where the press left it
     tofu_world_destroy(world);
 
     sum.ticks += s.ticks;
@@ -105,6 +150,8 @@ void BM_RunnerCubePress(benchmark::State& state) {
   state.counters["jitter_max_us"] = jmax;
   state.counters["tick_mean_us"] = tmean / static_cast<double>(sum.ticks);
   state.counters["tick_max_us"] = tmax;
+  state.counters["hot_tick_mean_us"] = hot / iterations;
+  state.counters["tick x hot"] = tmean / static_cast<double>(sum.ticks) / (hot / iterations);
   state.counters["overruns_per_s"] = seconds > 0 ? static_cast<double>(sum.overruns) / seconds : 0;
   state.counters["missed_periods_per_s"] = seconds > 0 ? static_cast<double>(sum.missed_periods) / seconds : 0;
   state.counters["snapshots"] = snapshots / iterations;
@@ -114,6 +161,56 @@ void BM_RunnerCubePress(benchmark::State& state) {
 }
 BENCHMARK(BM_RunnerCubePress)
     ->Name("runner/cube_press")
+    ->Arg(2000)
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// A plain servo loop on the cube press: this thread sleeps to each 1 ms
+// deadline, then sets the stick's pose and steps one tick (the paper's
+// model, the stick going 3 to 5 mm deep at 1 mm/s); each tick's work is timed.
+void BM_ServoCubePress(benchmark::State& state) {
+  const int ms = static_cast<int>(state.range(0));
+  tofu_mesh_def md = tofu_mesh_def_default();
+  tofu_mesh* mesh = nullptr;
+  if (tofu_mesh_build(&md, &mesh) != TOFU_OK) return state.SkipWithError(tofu_last_error());
+  std::vector<double> ticks_us;
+  double hot = 0;
+  for (auto _ : state) {
+    tofu_bench::Press p;
+    if (!tofu_bench::make_press(mesh, tofu_world_def_paper(), 0.003, 0, 20, &p)) {
+      state.SkipWithError("setup failed");
+      break;
+    }
+    const auto period = std::chrono::milliseconds(1);
+    auto deadline = Clock::now() + period;
+    for (int i = 0; i < ms; ++i, deadline += period) {
+      std::this_thread::sleep_until(deadline);
+      const auto t0 = Clock::now();
+      p.tick();
+      ticks_us.push_back(us_between(t0, Clock::now()));
+    }
+    hot += hot_tick_mean_us(p.world);
+    tofu_world_destroy(p.world);
+  }
+  tofu_mesh_destroy(mesh);
+  const double iterations = static_cast<double>(state.iterations());
+  if (iterations == 0 || ticks_us.empty()) return;
+  hot /= iterations;
+  double mean = 0;
+  for (double t : ticks_us) mean += t;
+  mean /= static_cast<double>(ticks_us.size());
+  const double p99 = percentile(ticks_us, 0.99);
+  state.counters["tick_mean_us"] = mean;
+  state.counters["tick_p50_us"] = percentile(ticks_us, 0.50);
+  state.counters["tick_p99_us"] = p99;
+  state.counters["tick_max_us"] = percentile(ticks_us, 1.0);
+  state.counters["hot_tick_mean_us"] = hot;
+  state.counters["mean x hot"] = mean / hot;
+  state.counters["p99 x hot"] = p99 / hot;
+}
+BENCHMARK(BM_ServoCubePress)
+    ->Name("servo/cube_press")
     ->Arg(2000)
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)

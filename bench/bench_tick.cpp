@@ -13,6 +13,12 @@
 // by mesh so the runs being compared are close in time. Every run reports
 // ticks/s and ns/spring (per spring per substep), and the world's bytes.
 //
+// Every tick run also reports "x floor": its time per tick over the floor's
+// (floor_kernel.h: the least memory traffic of a substep on that mesh, times
+// the tick's substeps), the floor measured in the same run right after the
+// ticks, by the same clock. The paper model's floor reads the springs' ends,
+// the solid model's (press/cube/solid/*) the tets' corners.
+//
 // Before any timing, the reference loop and libtofu are stepped 100 ticks
 // side by side on a free block with matching features (gravity and cutting,
 // no ground, no tool); the run stops if positions differ by more than 1e-9 m.
@@ -26,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "floor_kernel.h"
 #include "reference_loop.h"
 #include "scenes.h"
 #include "tofu/tofu.h"
@@ -69,6 +76,19 @@ void set_counters(benchmark::State& state, const tofu_mesh* mesh, uint32_t subst
   if (world_bytes) state.counters["world_bytes"] = double(world_bytes);
 }
 
+// The floor of one tick on mesh `which`, measured now: "x floor" is the
+// run's time per tick over it, "floor_us" the floor itself.
+void set_floor_counters(benchmark::State& state, int which, FloorKernel::Elements elements, uint32_t substeps,
+                        bool wall) {
+  const tofu_mesh* mesh = mesh_of(which);
+  FloorKernel floor(mesh, elements);
+  const double per_tick = floor.seconds_per_pass(wall) * substeps;
+  state.counters["x floor"] = benchmark::Counter(double(state.iterations()) * per_tick,
+                                                 benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["floor_us"] = per_tick * 1e6;
+  state.counters["floor_bytes"] = double(floor.bytes_per_pass());
+}
+
 void fill_report_counters(benchmark::State& state, const tofu_world* w, double contacts_sum, size_t cut_before) {
   tofu_step_report r{};
   r.struct_size = sizeof r;
@@ -80,7 +100,7 @@ void fill_report_counters(benchmark::State& state, const tofu_world* w, double c
 // The cube press: the stick down to 3 mm at 10 mm/s (this setup runs again
 // for each of the harness's calibration rounds), then 200 ticks of the
 // 1 mm/s press, then the measured ticks.
-void press_with(benchmark::State& state, const tofu_world_def& def) {
+void press_with(benchmark::State& state, const tofu_world_def& def, FloorKernel::Elements elements) {
   const tofu_mesh* mesh = mesh_of(0);
   if (!mesh) return state.SkipWithError("mesh build failed");
   Press p;
@@ -101,13 +121,14 @@ void press_with(benchmark::State& state, const tofu_world_def& def) {
   }
   set_counters(state, mesh, got.substeps, tofu_world_memory_bytes(p.world));
   fill_report_counters(state, p.world, contacts, alive_before);
+  set_floor_counters(state, 0, elements, got.substeps, false);
 }
 
 // The paper's cube press on the paper's model.
 void press(benchmark::State& state, uint32_t features, uint32_t substeps) {
   const tofu_mesh* mesh = mesh_of(0);
   if (!mesh) return state.SkipWithError("mesh build failed");
-  press_with(state, world_def(mesh, features, substeps));
+  press_with(state, world_def(mesh, features, substeps), FloorKernel::Elements::springs);
 }
 
 // The same press on the solid model (docs/material.md): its own density and
@@ -116,7 +137,7 @@ void press(benchmark::State& state, uint32_t features, uint32_t substeps) {
 void press_solid(benchmark::State& state, uint32_t features) {
   tofu_world_def def = tofu_world_def_default();
   def.features = features;
-  press_with(state, def);
+  press_with(state, def, FloorKernel::Elements::tets);
 }
 
 // A block without a tool.
@@ -129,6 +150,7 @@ void free_block(benchmark::State& state, int which, uint32_t features, uint32_t 
   if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) return state.SkipWithError(tofu_last_error());
   for (auto _ : state) tofu_world_step(w.w, 1);
   set_counters(state, mesh, 1, tofu_world_memory_bytes(w.w));
+  set_floor_counters(state, which, FloorKernel::Elements::springs, 1, threads > 1);
 }
 
 void reference(benchmark::State& state, int which) {
@@ -140,6 +162,7 @@ void reference(benchmark::State& state, int which) {
   ReferenceLoop ref(mesh, w.w);
   for (auto _ : state) ref.step();
   set_counters(state, mesh, 1, 0);
+  set_floor_counters(state, which, FloorKernel::Elements::springs, 1, false);
 }
 
 #ifdef TOFU_BENCH_HAVE_BULLET

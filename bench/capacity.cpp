@@ -5,14 +5,20 @@
 // haptic scene (cutting, friction, ground; no energies, no render geometry),
 // one tofu_world_set_tool_pose + tofu_world_step(1) per tick as a servo loop
 // does. Rates are per second of this thread's CPU time (the machine may be
-// shared), wall-clock rates beside them. The sweep stops at the first box
-// below 1000 ticks/s.
+// shared), wall-clock rates beside them.
 //
 // Output: one JSON object per line ({"edge":..,"springs":..,"ticks_per_s":..}),
 // then {"largest_springs":..}. Options: --start EDGE (m, 0.03: the cube),
 // --max EDGE (m, 0.25), --rate HZ (1000), --threads N (tofu_world_def.threads,
 // 1; with more than one the sweep goes by wall-clock rates, since the CPU
-// time of one thread no longer measures the tick).
+// time of one thread no longer measures the tick), --model paper|solid (the
+// paper's model, the default, or the solid model of docs/material.md with
+// its own automatic substeps), --past N (boxes tried after the first one
+// below the rate, 2).
+//
+// The sweep keeps going for N boxes past the first one below the rate, and
+// the largest box reported is the largest that held, wherever it lies: one
+// noisy batch on a shared machine does not end the sweep.
 #include <time.h>
 
 #include <algorithm>
@@ -65,19 +71,27 @@ void ticks_per_second(Press& p, double* cpu_rate, double* wall_rate) {
 int main(int argc, char** argv) {
   double edge = 0.03, max_edge = 0.25, rate = 1000;
   uint32_t threads = 1;
+  int past = 2;
+  bool solid = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--start")) edge = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--max")) max_edge = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--rate")) rate = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--threads")) threads = uint32_t(std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--past")) past = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--model") && !std::strcmp(argv[i + 1], "solid")) solid = true;
+    else if (!std::strcmp(argv[i], "--model") && !std::strcmp(argv[i + 1], "paper")) solid = false;
     else {
-      std::fprintf(stderr, "usage: %s [--start EDGE_M] [--max EDGE_M] [--rate HZ] [--threads N]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--start EDGE_M] [--max EDGE_M] [--rate HZ] [--threads N] [--model paper|solid] "
+                   "[--past N]\n",
+                   argv[0]);
       return 2;
     }
   }
   size_t largest = 0, last_springs = 0;
   double largest_rate = 0;
-  bool fell_below = false;
+  int below = 0;  // boxes below the rate so far
   for (; edge <= max_edge * 1.0001; edge *= 1.08) {
     tofu_mesh* mesh = build_box(edge);
     if (!mesh) return 1;
@@ -89,6 +103,10 @@ int main(int argc, char** argv) {
     last_springs = mi.spring_count;
     Press p;
     tofu_world_def def = world_def(mesh, kHapticFeatures);
+    if (solid) {
+      def = tofu_world_def_default();
+      def.features = kHapticFeatures;
+    }
     def.threads = threads;
     if (!make_press(mesh, def, 0.003, 0, 20, &p)) return 1;
     double tps = 0, wall = 0;
@@ -97,21 +115,27 @@ int main(int argc, char** argv) {
     tofu_step_report r{};
     r.struct_size = sizeof r;
     tofu_world_get_report(p.world, &r);
+    tofu_world_def got{};
+    got.struct_size = sizeof got;
+    tofu_world_get_def(p.world, &got);
     std::printf("{\"edge\": %.4f, \"nodes\": %zu, \"springs\": %zu, \"ticks_per_s\": %.1f, \"wall_ticks_per_s\": %.1f, "
-                "\"ns_per_spring\": %.3f, \"contacts\": %zu, \"world_bytes\": %zu, \"threads\": %u}\n",
+                "\"ns_per_spring\": %.3f, \"contacts\": %zu, \"world_bytes\": %zu, \"threads\": %u, "
+                "\"model\": \"%s\", \"substeps\": %u, \"holds\": %s}\n",
                 edge, mi.node_count, mi.spring_count, tps, wall, 1e9 / (tps * double(mi.spring_count)),
-                r.contact_count, tofu_world_memory_bytes(p.world), threads);
+                r.contact_count, tofu_world_memory_bytes(p.world), threads, solid ? "solid" : "paper",
+                got.substeps, tps >= rate ? "true" : "false");
     std::fflush(stdout);
     tofu_world_destroy(p.world);
     tofu_mesh_destroy(mesh);
     if (tps < rate) {
-      fell_below = true;
-      break;
+      if (++below > past) break;
+      continue;
     }
     largest = mi.spring_count;
     largest_rate = tps;
   }
-  std::printf("{\"rate_hz\": %.0f, \"largest_springs\": %zu, \"largest_ticks_per_s\": %.1f, \"fell_below\": %s}\n",
-              rate, largest, largest_rate, fell_below ? "true" : "false");
+  std::printf("{\"rate_hz\": %.0f, \"largest_springs\": %zu, \"largest_ticks_per_s\": %.1f, \"fell_below\": %s, "
+              "\"boxes_below\": %d, \"threads\": %u, \"model\": \"%s\"}\n",
+              rate, largest, largest_rate, below > 0 ? "true" : "false", below, threads, solid ? "solid" : "paper");
   return 0;
 }

@@ -28,7 +28,17 @@ TARGETS = {
     "vs_bullet": 10.0,
     "flatness": 2.0,
     "capacity_springs": 500_000,
+    "floor_box1M": 2.0,
+    "floor_cube": 3.0,
+    "servo_p99_x_hot": 1.5,
 }
+# The tick runs reported against their floor (bench/floor_kernel.h), in this order.
+FLOOR_RUNS = [
+    "press/cube/all", "press/cube/haptic", "press/cube/none", "press/cube/all/substeps:10",
+    "press/cube/solid/all", "press/cube/solid/haptic",
+] + [f"free/{m}/{f}" for m in MESHES for f in ("all", "none", "cutting")] + [
+    "free/box100k/none/threads:2/real_time", "free/box1M/none/threads:2/real_time",
+] + [f"reference/{m}" for m in MESHES]
 
 
 # ----------------------------------------------------------------- input
@@ -126,7 +136,65 @@ def run_order(name):
     return (kind != 0, mesh, kind, feat, name)
 
 
-def build_report(bench, context, capacity, memory, meta, capacity2=()):
+def floor_section(get):
+    """The tick against its floor: markdown lines, [] when no run has the counter."""
+    rows = []
+    for name in FLOOR_RUNS:
+        b = get(name)
+        if b and "x floor" in b:
+            t = b["real_ns"] if name.endswith("/real_time") else b["cpu_ns"]
+            rows.append([f"`{name}`", fmt_int(b.get("springs", 0)), fmt_time(t),
+                         fmt_time(b["floor_us"] * 1e3), fmt_ratio(b["x floor"])])
+    if not rows:
+        return []
+    return [
+        "### The tick against its floor (same process, same mesh)",
+        "",
+        table(["run", "springs", "time per tick", "floor per tick", "x floor"], rows),
+        "",
+        "Floor: `bench/floor_kernel.cpp`, the least memory traffic of a substep as a plain streaming kernel "
+        "over arrays of the mesh's sizes (the paper model: each spring's two end positions read through its "
+        "indices; the solid model, `press/cube/solid/*`: each tet's four corners), then each node's position "
+        "and velocity read and written once; times the tick's substeps. Measured right after each run, by the "
+        "same clock (wall clock for the two-thread runs, the floor itself on one thread).",
+        "",
+    ]
+
+
+def first_run(runs, prefix):
+    """The first run whose name starts with prefix (names carry their arguments), or None."""
+    for name in sorted(runs or {}):
+        if name.startswith(prefix):
+            return runs[name]
+    return None
+
+
+def servo_section(runner):
+    """The servo loop's tick against the hot loop's (bench_runner.cpp): markdown lines."""
+    rows = []
+    r = first_run(runner, "runner/cube_press")
+    if r and "hot_tick_mean_us" in r:
+        rows.append(["runner (tofu_runner, device + snapshot)", f"{fmt_num(r['tick_mean_us'])} us", "",
+                     f"{fmt_num(r['hot_tick_mean_us'])} us", fmt_ratio(r["tick x hot"]), ""])
+    s = first_run(runner, "servo/cube_press")
+    if s and "hot_tick_mean_us" in s:
+        rows.append(["plain servo loop (sleep to 1 ms, pose, step)", f"{fmt_num(s['tick_mean_us'])} us",
+                     f"{fmt_num(s['tick_p99_us'])} us", f"{fmt_num(s['hot_tick_mean_us'])} us",
+                     fmt_ratio(s["mean x hot"]), fmt_ratio(s["p99 x hot"])])
+    if not rows:
+        return []
+    return [
+        "### Latency in the servo loop (cube press, 1 ms period)",
+        "",
+        table(["loop", "mean tick", "p99 tick", "hot-loop mean", "mean x hot", "p99 x hot"], rows),
+        "",
+        "Hot loop: the same world ticked back to back right after (caches warm). The servo loop sleeps "
+        "between ticks, so each tick starts with cold caches on a core that may have been idle.",
+        "",
+    ]
+
+
+def build_report(bench, context, capacity, memory, meta, capacity2=(), runner=None, capacity_solid=()):
     def get(name):
         return bench.get(name)
 
@@ -185,6 +253,7 @@ def build_report(bench, context, capacity, memory, meta, capacity2=()):
         "no collisions against libtofu with every feature off (`free/<mesh>/none`: gravity only)."
     )
     lines.append("")
+    lines.extend(floor_section(get))
     press = get("press/cube/all")
     rows = []
     for name in ["press/cube/all", "press/cube/haptic", "press/cube/none", "press/cube/all/substeps:10"]:
@@ -289,6 +358,16 @@ def build_report(bench, context, capacity, memory, meta, capacity2=()):
                 "met" if best >= TARGETS["capacity_springs"] else "not met",
             ]
         )
+    for name, key, label in (("free/box1M/all", "floor_box1M", "1M box"), ("press/cube/all", "floor_cube", "cube press")):
+        b = get(name)
+        if b and "x floor" in b:
+            trows.append([f"{label} within {fmt_ratio(TARGETS[key])} of its floor", f"{fmt_ratio(b['x floor'])} (`{name}`)",
+                          "met" if b["x floor"] <= TARGETS[key] else "not met"])
+    servo = first_run(runner, "servo/cube_press")
+    if servo and "p99 x hot" in servo:
+        trows.append([f"servo-loop p99 tick within {fmt_ratio(TARGETS['servo_p99_x_hot'])} of the hot-loop mean",
+                      f"{fmt_ratio(servo['p99 x hot'])} ({fmt_num(servo['tick_p99_us'])} us against {fmt_num(servo['hot_tick_mean_us'])} us)",
+                      "met" if servo["p99 x hot"] <= TARGETS["servo_p99_x_hot"] else "not met"])
     lines.append(table(["target", "measured", ""], trows))
     lines.append("")
 
@@ -344,7 +423,21 @@ def build_report(bench, context, capacity, memory, meta, capacity2=()):
         lines.append("")
 
     # --- capacity sweep
-    for title, runs in (("", capacity), (", two threads (wall clock)", capacity2)):
+    lines.extend(servo_section(runner or {}))
+    cap_rows = []
+    for label, runs in (("paper model, 1 thread", capacity), ("paper model, 2 threads (wall clock)", capacity2),
+                        ("solid model, 1 thread", capacity_solid)):
+        last = [r for r in runs if "largest_springs" in r]
+        if last:
+            c = last[-1]
+            cap_rows.append([label, fmt_int(c["largest_springs"]), fmt_int(c["largest_ticks_per_s"]),
+                             str(c.get("boxes_below", ""))])
+    if cap_rows:
+        lines.append("### Capacity at 1 kHz (largest box that held; the sweep goes on two boxes past its first miss)")
+        lines.append("")
+        lines.append(table(["model, threads", "largest box (springs)", "its ticks/s", "boxes below 1 kHz"], cap_rows))
+        lines.append("")
+    for title, runs in (("", capacity), (", two threads (wall clock)", capacity2), (", solid model", capacity_solid)):
         sweep = [r for r in runs if "ticks_per_s" in r]
         if not sweep:
             continue
@@ -444,6 +537,8 @@ def main():
     ap.add_argument("--bench", required=True)
     ap.add_argument("--capacity", default="")
     ap.add_argument("--capacity2", default="", help="the capacity sweep at --threads 2")
+    ap.add_argument("--capacity-solid", default="", help="the capacity sweep at --model solid")
+    ap.add_argument("--runner", default="", help="tofu_bench_runner's JSON (servo-loop latency)")
     ap.add_argument("--memory", default="")
     ap.add_argument("--meta", default="")
     ap.add_argument("--svg", default="")
@@ -454,7 +549,9 @@ def main():
     memory = load_json(a.memory) if a.memory else {}
     meta = load_json(a.meta) if a.meta else {}
     capacity2 = load_jsonl(a.capacity2) if a.capacity2 else []
-    text = build_report(bench, context, capacity, memory, meta, capacity2)
+    capacity_solid = load_jsonl(a.capacity_solid) if a.capacity_solid else []
+    runner = load_bench(a.runner)[0] if a.runner else None
+    text = build_report(bench, context, capacity, memory, meta, capacity2, runner, capacity_solid)
     print(text)
     if a.svg:
         plot_ns_per_spring(bench, capacity, a.svg)

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Runs every benchmark and prints the whole table: libtofu against
 # the plain reference loop, against Bullet and against the paper's 350 Hz,
-# ns/spring across mesh sizes, the largest box at 1 kHz, memory, the real-time
-# runner's rate and jitter on the cube press (bench_runner.cpp). Then writes
+# each tick against its floor (floor_kernel.h), ns/spring across mesh sizes,
+# the largest box at 1 kHz at one and two threads (paper model) and at one
+# thread (solid model), memory, the real-time runner's rate and jitter and the
+# servo loop's tick against the hot loop's (bench_runner.cpp). Then writes
 # docs/figures/ns_per_spring.svg and the generated part of docs/performance.md.
 #
 #   bench/run_all.sh            full run (a few minutes), updates the docs
@@ -65,16 +67,20 @@ echo "== tofu_bench_capacity (largest box at 1 kHz) ==" >&2
 "$BUILD/bench/tofu_bench_capacity" "${cap_args[@]}" | tee "$out/capacity.jsonl" >&2
 echo "== tofu_bench_capacity --threads 2 ==" >&2
 "$BUILD/bench/tofu_bench_capacity" "${cap_args[@]}" --threads 2 | tee "$out/capacity2.jsonl" >&2
+echo "== tofu_bench_capacity --model solid ==" >&2
+"$BUILD/bench/tofu_bench_capacity" "${cap_args[@]}" --model solid | tee "$out/capacity_solid.jsonl" >&2
 echo "== tofu_peak_memory (1M-spring box) ==" >&2
 if [ $quick = 1 ]; then "$BUILD/bench/tofu_peak_memory" 0.072; else "$BUILD/bench/tofu_peak_memory"; fi \
   | tee "$out/peak_memory.json" >&2
 # The runner's timing needs the simulated plugin (nlohmann-json): skipped without it.
 if cmake --build "$BUILD" -j"$JOBS" --target tofu_bench_runner >>"$log" 2>&1; then
-  echo "== tofu_bench_runner (the servo thread: rate, jitter, overruns) ==" >&2
+  echo "== tofu_bench_runner (the servo thread: rate, jitter, overruns; servo-loop tick against the hot loop) ==" >&2
   "$BUILD/bench/tofu_bench_runner" --benchmark_out="$out/runner.json" \
     --benchmark_out_format=json | tee "$out/runner.txt" >&2
+  runner_args=(--runner "$out/runner.json")
 else
   echo "== tofu_bench_runner skipped: not built (the simulated plugin needs nlohmann-json) ==" >&2
+  runner_args=()
 fi
 echo >&2
 
@@ -82,8 +88,8 @@ echo >&2
 py=${PYTHON:-python3}
 "$py" -c "import matplotlib" 2>/dev/null || py=/usr/bin/python3
 report=("$py" "$root/bench/report.py" --bench "$out/bench.json" --capacity "$out/capacity.jsonl"
-        --capacity2 "$out/capacity2.jsonl"
-        --memory "$out/peak_memory.json" --meta "$out/meta.json")
+        --capacity2 "$out/capacity2.jsonl" --capacity-solid "$out/capacity_solid.jsonl"
+        --memory "$out/peak_memory.json" --meta "$out/meta.json" "${runner_args[@]}")
 if [ $quick = 1 ]; then
   "${report[@]}" --svg "$out/ns_per_spring.svg"
 else

@@ -47,6 +47,21 @@ else()
   message(STATUS "simd_matches_scalar skipped: TOFU_TEST_HOOKS is off")
 endif()
 
+# The capacity sweep's own logic, never its timings: at an unreachable rate
+# it goes on two boxes past the first miss and reports that none held; at
+# rate 0 every box holds; the solid model is swept by --model solid.
+if(TARGET tofu_bench_capacity)
+  add_test(NAME bench_capacity_goes_past_misses COMMAND tofu_bench_capacity --rate 1e12 --max 0.06)
+  set_tests_properties(bench_capacity_goes_past_misses PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"largest_springs\": 0, [^\n]*\"boxes_below\": 3, \"threads\": 1, \"model\": \"paper\"")
+  add_test(NAME bench_capacity_every_box_holds COMMAND tofu_bench_capacity --rate 0 --max 0.03)
+  set_tests_properties(bench_capacity_every_box_holds PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"largest_springs\": [1-9][0-9]*, [^\n]*\"fell_below\": false, \"boxes_below\": 0")
+  add_test(NAME bench_capacity_solid_model COMMAND tofu_bench_capacity --model solid --rate 1e12 --past 0 --max 0.03)
+  set_tests_properties(bench_capacity_solid_model PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"model\": \"solid\", \"substeps\": [1-9][0-9]*, \"holds\": false}[^\n]*\n[^\n]*\"boxes_below\": 1, \"threads\": 1, \"model\": \"solid\"")
+endif()
+
 # Only tofu_* symbols leave libtofu.so.
 add_test(NAME exported_symbols
   COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:tofu> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.cmake)
