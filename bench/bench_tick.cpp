@@ -77,14 +77,15 @@ void set_counters(benchmark::State& state, const tofu_mesh* mesh, uint32_t subst
 }
 
 // The floor of one tick on mesh `which`, measured now: "x floor" is the
-// run's time per tick over it, "floor_us" the floor itself.
+// run's time per tick (`loop_seconds` over its iterations, by the same
+// clock) over it, "floor_us" the floor itself.
 void set_floor_counters(benchmark::State& state, int which, FloorKernel::Elements elements, uint32_t substeps,
-                        bool wall) {
+                        bool wall, double loop_seconds) {
   const tofu_mesh* mesh = mesh_of(which);
   FloorKernel floor(mesh, elements);
   const double per_tick = floor.seconds_per_pass(wall) * substeps;
-  state.counters["x floor"] = benchmark::Counter(double(state.iterations()) * per_tick,
-                                                 benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  const double iterations = double(state.iterations() ? state.iterations() : 1);
+  state.counters["x floor"] = loop_seconds / iterations / per_tick;
   state.counters["floor_us"] = per_tick * 1e6;
   state.counters["floor_bytes"] = double(floor.bytes_per_pass());
 }
@@ -114,14 +115,16 @@ void press_with(benchmark::State& state, const tofu_world_def& def, FloorKernel:
   tofu_world_get_report(p.world, &r);
   const size_t alive_before = r.springs_alive;
   double contacts = 0;
+  const double t0 = seconds_now(false);
   for (auto _ : state) {
     p.tick();
     tofu_world_get_report(p.world, &r);
     contacts += double(r.contact_count);
   }
+  const double loop_seconds = seconds_now(false) - t0;
   set_counters(state, mesh, got.substeps, tofu_world_memory_bytes(p.world));
   fill_report_counters(state, p.world, contacts, alive_before);
-  set_floor_counters(state, 0, elements, got.substeps, false);
+  set_floor_counters(state, 0, elements, got.substeps, false, loop_seconds);
 }
 
 // The paper's cube press on the paper's model.
@@ -148,9 +151,12 @@ void free_block(benchmark::State& state, int which, uint32_t features, uint32_t 
   def.threads = threads;
   WorldPtr w;
   if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) return state.SkipWithError(tofu_last_error());
+  const bool wall = threads > 1;  // then timed by the wall clock, as the harness does
+  const double t0 = seconds_now(wall);
   for (auto _ : state) tofu_world_step(w.w, 1);
+  const double loop_seconds = seconds_now(wall) - t0;
   set_counters(state, mesh, 1, tofu_world_memory_bytes(w.w));
-  set_floor_counters(state, which, FloorKernel::Elements::springs, 1, threads > 1);
+  set_floor_counters(state, which, FloorKernel::Elements::springs, 1, wall, loop_seconds);
 }
 
 void reference(benchmark::State& state, int which) {
@@ -160,9 +166,11 @@ void reference(benchmark::State& state, int which) {
   WorldPtr w;
   if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) return state.SkipWithError(tofu_last_error());
   ReferenceLoop ref(mesh, w.w);
+  const double t0 = seconds_now(false);
   for (auto _ : state) ref.step();
+  const double loop_seconds = seconds_now(false) - t0;
   set_counters(state, mesh, 1, 0);
-  set_floor_counters(state, which, FloorKernel::Elements::springs, 1, false);
+  set_floor_counters(state, which, FloorKernel::Elements::springs, 1, false, loop_seconds);
 }
 
 #ifdef TOFU_BENCH_HAVE_BULLET

@@ -20,6 +20,8 @@ double wall_seconds() {
 }
 }  // namespace
 
+double seconds_now(bool wall) { return wall ? wall_seconds() : thread_cpu_seconds(); }
+
 FloorKernel::FloorKernel(const tofu_mesh* mesh, Elements elements) {
   const tofu_mesh_info mi = info(mesh);
   const bool tets = elements == Elements::tets;

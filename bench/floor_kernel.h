@@ -19,6 +19,9 @@
 
 namespace tofu_bench {
 
+// The clocks the floor is measured by: this thread's CPU time, or the wall clock.
+double seconds_now(bool wall);
+
 class FloorKernel {
  public:
   enum class Elements { springs, tets };
