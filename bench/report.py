@@ -26,7 +26,7 @@ TARGETS = {
     "press_ticks_per_s": 100_000.0,
     "vs_reference": 3.0,
     "vs_bullet": 10.0,
-    "flatness": 2.0,
+    "flatness": 1.5,
     "capacity_springs": 500_000,
     "floor_box1M": 2.0,
     "floor_cube": 3.0,
@@ -284,7 +284,7 @@ def build_report(bench, context, capacity, memory, meta, capacity2=(), runner=No
     lines.append("")
 
     # --- targets
-    lines.append("### The four performance targets")
+    lines.append("### The performance targets")
     lines.append("")
     trows = []
     if press:
@@ -322,12 +322,12 @@ def build_report(bench, context, capacity, memory, meta, capacity2=(), runner=No
         if len(vals) == 3:
             flat[feat] = (max(vals) / min(vals), vals)
     if not flat:
-        trows.append(["ns/spring within 2x from 10k to 1M springs", "the three boxes were not all run", "not measured"])
+        trows.append([f"ns/spring within {fmt_ratio(TARGETS['flatness'])} from 10k to 1M springs", "the three boxes were not all run", "not measured"])
     else:
         worst = max(r for r, _ in flat.values())
         trows.append(
             [
-                "ns/spring within 2x from 10k to 1M springs",
+                f"ns/spring within {fmt_ratio(TARGETS['flatness'])} from 10k to 1M springs",
                 "; ".join(
                     f"{feat}: {' / '.join(fmt_num(v) for v in vals)} ns, max/min {fmt_ratio(r)}"
                     for feat, (r, vals) in flat.items()
