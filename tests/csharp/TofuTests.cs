@@ -80,7 +80,9 @@ public static class TofuTests
             using (Runner runner = new Runner(world, dev, def))
             {
                 runner.Start();
-                Thread.Sleep(300);
+                // Until the servo thread has run 100 ticks (a minute: a hang), not
+                // a fixed sleep: on a loaded machine 300 ms can hold fewer.
+                for (int i = 0; i < 60000 && runner.Stats.ticks <= 100; ++i) Thread.Sleep(1);
                 tofu_snapshot snap = runner.Snapshot();
                 runner.Stop();
                 Expect(snap.tick > 0, "snapshot tick");
