@@ -341,32 +341,21 @@ void refresh_residual_springs(tofu_world& w) {
 
 namespace {
 
-// The largest eigenvalue of M^-1/2 A M^-1/2 by power iteration, A applied
-// by `apply(u, out)` = A u for u = M^-1/2 q.
+// The largest eigenvalue of M^-1/2 A M^-1/2, A applied by `apply(u, out)`
+// = A u for u = M^-1/2 q.
 template <class Apply>
-double largest_eigenvalue(const tofu_world& w, Apply apply) {
+double largest_scaled_eigenvalue(const tofu_world& w, Apply apply) {
   const size_t n = w.masses.size();
-  std::vector<double> inv_sqrt_m(n), q(3 * n), u(3 * n), next(3 * n);
+  std::vector<double> inv_sqrt_m(n), u(3 * n), q;
   for (size_t i = 0; i < n; ++i) inv_sqrt_m[i] = 1.0 / std::sqrt(w.masses[i]);
-  power_iteration_start(q);
-  double lambda = 0;
-  for (int it = 0; it < 200; ++it) {
-    double norm = 0;
-    for (double value : q) norm += value * value;
-    norm = std::sqrt(norm);
-    if (!(norm > 0)) break;
-    for (size_t k = 0; k < 3 * n; ++k) u[k] = q[k] / norm * inv_sqrt_m[k / 3];
-    apply(u, next);
-    double rayleigh = 0;
-    for (size_t k = 0; k < 3 * n; ++k) {
-      next[k] *= inv_sqrt_m[k / 3];
-      rayleigh += q[k] / norm * next[k];
-    }
-    const bool converged = it > 20 && std::abs(rayleigh - lambda) <= 1e-4 * std::abs(rayleigh);
-    lambda = rayleigh;
-    q.swap(next);
-    if (converged) break;
-  }
+  const double lambda = largest_eigenvalue(
+      3 * n,
+      [&](const std::vector<double>& unit, std::vector<double>& out) {
+        for (size_t k = 0; k < 3 * n; ++k) u[k] = unit[k] * inv_sqrt_m[k / 3];
+        apply(u, out);
+        for (size_t k = 0; k < 3 * n; ++k) out[k] *= inv_sqrt_m[k / 3];
+      },
+      200, 1e-4, q);
   return std::max(0.0, lambda);
 }
 
@@ -380,7 +369,7 @@ double solid_stable_substep(const tofu_world& w) {
   mean_rest /= double(std::max<size_t>(1, mesh.spring_count()));
   std::vector<double> plus(n3), minus(n3), fp(n3), fm(n3);
   // K u by central differences of the elastic forces (exact to O(eps^2)).
-  const double omega2 = largest_eigenvalue(w, [&](const std::vector<double>& u, std::vector<double>& out) {
+  const double omega2 = largest_scaled_eigenvalue(w, [&](const std::vector<double>& u, std::vector<double>& out) {
     double largest = 0;
     for (double value : u) largest = std::max(largest, std::abs(value));
     const double eps = 1e-6 * mean_rest / std::max(largest, 1e-300);
@@ -390,7 +379,7 @@ double solid_stable_substep(const tofu_world& w) {
     for (size_t k = 0; k < n3; ++k) out[k] = -(fp[k] - fm[k]) / (2 * eps);
   });
   // C u: the viscous force is linear in the velocities.
-  const double rate = w.solid->law.eta > 0 ? largest_eigenvalue(w, [&](const std::vector<double>& u, std::vector<double>& out) {
+  const double rate = w.solid->law.eta > 0 ? largest_scaled_eigenvalue(w, [&](const std::vector<double>& u, std::vector<double>& out) {
     accumulate(w, w.positions.data(), u.data(), false, false, fp.data());
     for (size_t k = 0; k < n3; ++k) out[k] = -fp[k];
   }) : 0.0;

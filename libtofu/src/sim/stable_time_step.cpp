@@ -16,12 +16,31 @@
 
 namespace tofu {
 
-void power_iteration_start(std::vector<double>& q) {
+double largest_eigenvalue(size_t dimension, const std::function<void(const std::vector<double>&, std::vector<double>&)>& apply,
+                          int max_iterations, double tolerance, std::vector<double>& q) {
+  q.resize(dimension);
   uint64_t seed = 0x9E3779B97F4A7C15ull;  // a small LCG
   for (double& v : q) {
     seed = seed * 6364136223846793005ull + 1442695040888963407ull;
     v = double(seed >> 11) / double(1ull << 53) - 0.5;
   }
+  std::vector<double> next(dimension);
+  double lambda = 0;
+  for (int it = 0; it < max_iterations; ++it) {
+    double norm = 0;
+    for (double v : q) norm += v * v;
+    norm = std::sqrt(norm);
+    if (!(norm > 0)) break;
+    for (double& v : q) v /= norm;
+    apply(q, next);
+    double rayleigh = 0;
+    for (size_t i = 0; i < dimension; ++i) rayleigh += q[i] * next[i];
+    const bool converged = it > 20 && std::abs(rayleigh - lambda) <= tolerance * std::abs(rayleigh);
+    lambda = rayleigh;
+    q.swap(next);
+    if (converged) break;
+  }
+  return lambda;
 }
 
 namespace {
@@ -57,24 +76,11 @@ void apply_scaled_stiffness(const tofu_world& w, const std::vector<double>& inv_
 
 Mode fastest_mode(const tofu_world& w) {
   const size_t n = w.masses.size();
-  std::vector<double> inv_sqrt_m(n), q(3 * n), next(3 * n);
+  std::vector<double> inv_sqrt_m(n), q;
   for (size_t i = 0; i < n; ++i) inv_sqrt_m[i] = 1.0 / std::sqrt(w.masses[i]);
-  power_iteration_start(q);
-  double lambda = 0;
-  for (int it = 0; it < 500; ++it) {
-    double norm = 0;
-    for (double v : q) norm += v * v;
-    norm = std::sqrt(norm);
-    if (norm == 0) break;
-    for (double& v : q) v /= norm;
-    apply_scaled_stiffness(w, inv_sqrt_m, q, next);
-    double rayleigh = 0;
-    for (size_t i = 0; i < 3 * n; ++i) rayleigh += q[i] * next[i];
-    const bool converged = it > 20 && std::abs(rayleigh - lambda) <= 1e-7 * rayleigh;
-    lambda = rayleigh;
-    q.swap(next);
-    if (converged) break;
-  }
+  const double lambda = largest_eigenvalue(
+      3 * n, [&](const std::vector<double>& u, std::vector<double>& out) { apply_scaled_stiffness(w, inv_sqrt_m, u, out); },
+      500, 1e-7, q);
   // q ~ M^1/2 u: the mode's weight at node i is |q_i|^2 = m_i |u_i|^2.
   double weight = 0, weighted_rate = 0;
   for (size_t i = 0; i < n; ++i) {

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -190,9 +191,13 @@ tofu_status integrate_implicit_euler(tofu_world& w);  // TOFU_E_UNSTABLE if CG f
 void create_xpbd_state(tofu_world& w);
 void integrate_xpbd(tofu_world& w);
 // stable_time_step.cpp: the largest stable substep of the world's integrator;
-// the deterministic start of its power iterations (every component present).
+// the largest eigenvalue of a symmetric A by power iteration from a fixed
+// start (every component present): `apply(q, out)` sets out = A q for a unit
+// q; at most max_iterations, done when the Rayleigh quotient settles to
+// `tolerance` (relative); q ends as the eigenvector (unit).
 double stable_substep(const tofu_world& w);
-void power_iteration_start(std::vector<double>& q);
+double largest_eigenvalue(size_t dimension, const std::function<void(const std::vector<double>&, std::vector<double>&)>& apply,
+                          int max_iterations, double tolerance, std::vector<double>& q);
 // reaction.cpp (step 5, eqs 6-7); spring_forces_current: w.spring_force
 // holds eq 5 for the current positions (the tick's closing pass made it).
 void update_reaction_force(tofu_world& w, bool spring_forces_current);
