@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(tofu VERSION 0.1.0 LANGUAGES C CXX
+project(tofu VERSION 0.2.0 LANGUAGES C CXX
         DESCRIPTION "Real-time destruction of soft, brittle objects with haptic feedback")
 
 include(GNUInstallDirs)

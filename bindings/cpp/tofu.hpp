@@ -57,7 +57,7 @@ inline void check(tofu_status s) {
   if (s != TOFU_OK) throw Error(s, tofu_last_error());
 }
 
-// "0.1.0": the version of the library actually loaded.
+// "0.2.0": the version of the library actually loaded.
 inline std::string version_string() {
   const uint32_t v = tofu_version();
   return std::to_string(v / 10000) + "." + std::to_string(v / 100 % 100) + "." +

@@ -18,7 +18,7 @@ set(TOFU_WITH_SWIG OFF)
 set(CMAKE_INSTALL_PREFIX /usr/local)
 add_subdirectory(${TOFU_SOURCE_ROOT} libtofu EXCLUDE_FROM_ALL)
 # Inside the wheel the library is one plain file, libtofu.so (a wheel cannot
-# hold the libtofu.so.0 -> libtofu.so.0.1.0 symlinks): no SONAME versioning
+# hold the libtofu.so.0 -> libtofu.so.0.2.0 symlinks): no SONAME versioning
 # for this private copy.
 set_property(TARGET tofu PROPERTY VERSION)
 set_property(TARGET tofu PROPERTY SOVERSION)

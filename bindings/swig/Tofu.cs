@@ -33,7 +33,7 @@ namespace Tofu
 
     public static class Library
     {
-        /// <summary>"0.1.0": the version of the loaded libtofu.</summary>
+        /// <summary>"0.2.0": the version of the loaded libtofu.</summary>
         public static string Version
         {
             get
