@@ -40,10 +40,7 @@ import concurrent.futures as cf
 import json
 import math
 import multiprocessing as mp
-import os
 import pathlib
-import platform
-import subprocess
 import sys
 import time
 
@@ -53,6 +50,9 @@ from libtofu import sweep
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "paper"))
 from puncture import first_yield  # noqa: E402  (examples/paper/puncture.py)
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from paper_sweep import machine  # noqa: E402  (the run's machine line, as the paper sweep writes it)
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 SCENE = REPO / "examples" / "scenes" / "tofu_cube_press.json"
@@ -112,15 +112,6 @@ def plain(v):
 
 def key_of(point):
     return "E=%g eps=%g eta=%g" % (point[E], point[EPS], point[ETA])
-
-
-def machine() -> str:
-    try:
-        out = subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout
-        model = next(l.split(":", 1)[1].strip() for l in out.splitlines() if l.startswith("Model name"))
-    except Exception:
-        model = platform.processor() or platform.machine()
-    return f"{model}, {os.cpu_count()} cores"
 
 
 def exponents(df, col):
