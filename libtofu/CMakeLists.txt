@@ -12,11 +12,13 @@ set(TOFU_MESH_SOURCES
 set(TOFU_SIM_SOURCES
   src/sim/contact.cpp
   src/sim/energy.cpp
+  src/sim/guard.cpp
   src/sim/integrate_exponential.cpp
   src/sim/integrate_exponential_avx2.cpp
   src/sim/integrate_implicit.cpp
   src/sim/integrate_symplectic.cpp
   src/sim/integrate_xpbd.cpp
+  src/sim/integrators.cpp
   src/sim/reaction.cpp
   src/sim/solid.cpp
   src/sim/solid_avx2.cpp

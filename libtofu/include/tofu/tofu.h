@@ -265,6 +265,13 @@ typedef struct tofu_world_def {
      8,192 tets (its element passes run in chunks of that many). The
      results are the same, bit for bit, for any number. */
   uint32_t threads;
+  /* The tick guard (1, the default; 0: off): a tick that goes non-finite,
+     flies apart or gains energy nothing put in is rolled back whole and
+     returns TOFU_E_UNSTABLE. It runs whatever `features` says (the
+     TOFU_FEATURE_* bits choose what the report holds); off, no tick is
+     tested or rolled back, and a failed solver leaves what its tick made
+     (docs/architecture.md, the tick guard). */
+  uint32_t guard;
 } tofu_world_def;
 
 typedef struct tofu_step_report {

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "io/h5.h"
+#include "sim/integrators.h"
 
 namespace tofu::h5 {
 
@@ -38,7 +39,9 @@ std::vector<DefAttribute> def_attributes(const tofu_world_def& d) {
           integer("force_filter_window", double(d.force_filter_window)),
           integer("features", double(d.features)),
           integer("solver_iterations", double(d.solver_iterations)),
-          number("solver_tolerance", "", d.solver_tolerance)};
+          number("solver_tolerance", "", d.solver_tolerance),
+          // The guard was always on before checkpoint format 4.
+          DefAttribute{"guard", "", 1, {double(d.guard), 0, 0}, true, false, 4, 1.0}};
 }
 
 void write_def_attributes(hid_t obj, const tofu_world_def& d,
@@ -70,13 +73,8 @@ std::string legacy_checkpoint_name(const DefAttribute& a, unsigned component) {
 }
 
 const char* integrator_name(int32_t i) {
-  switch (i) {
-    case TOFU_INTEGRATOR_EXPONENTIAL: return "exponential";
-    case TOFU_INTEGRATOR_SYMPLECTIC_EULER: return "symplectic_euler";
-    case TOFU_INTEGRATOR_IMPLICIT_EULER: return "implicit_euler";
-    case TOFU_INTEGRATOR_XPBD: return "xpbd";
-    default: return "unknown";
-  }
+  const Integrator* row = find_integrator(i);
+  return row ? row->name : "unknown";
 }
 
 std::string feature_names(uint32_t f) {

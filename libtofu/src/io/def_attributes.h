@@ -24,6 +24,8 @@ struct DefAttribute {
   double value[3];
   bool integer;       // stored as int64 (counts, the enum, the bits)
   bool solid;         // a field of the solid model, absent from a paper model's format-1 checkpoint
+  unsigned since = 1;  // the checkpoint format that first saved it
+  double before = 0;   // its value in every world of the formats before
 };
 
 // Every field of the def that changes the results (not `threads`: any

@@ -16,6 +16,7 @@
 #include "core/abi.h"
 #include "core/error.h"
 #include "scene/scene.h"
+#include "sim/integrators.h"
 
 namespace tofu::scene {
 namespace {
@@ -243,32 +244,25 @@ tofu_world_def scene_model(const json& root) {
   return tofu_world_def_default();
 }
 
-const char* integrator_name(int integrator) {
-  switch (integrator) {
-    case TOFU_INTEGRATOR_SYMPLECTIC_EULER: return "symplectic_euler";
-    case TOFU_INTEGRATOR_IMPLICIT_EULER: return "implicit_euler";
-    case TOFU_INTEGRATOR_XPBD: return "xpbd";
-    default: return "exponential";
-  }
-}
-
 void parse_simulation(const json& j, tofu_scene& s) {
   const Obj o(j, "simulation", {"time_step", "substeps", "integrator", "solver_iterations", "solver_tolerance",
-                                "gravity", "ground_height", "force_filter_window", "features", "threads"});
+                                "gravity", "ground_height", "force_filter_window", "features", "threads",
+                                "guard"});
   tofu_world_def& w = s.world;
   w.time_step = o.positive("time_step", w.time_step, " s");
   if (w.time_step > 1) error(o.path("time_step"), "must be <= 1 s, got " + fmt(w.time_step));
   w.substeps = o.integer("substeps", w.substeps, 0, 100000);
-  const std::string integrator = o.string("integrator", integrator_name(w.integrator));
-  if (integrator == "exponential") w.integrator = TOFU_INTEGRATOR_EXPONENTIAL;
-  else if (integrator == "symplectic_euler") w.integrator = TOFU_INTEGRATOR_SYMPLECTIC_EULER;
-  else if (integrator == "implicit_euler") w.integrator = TOFU_INTEGRATOR_IMPLICIT_EULER;
-  else if (integrator == "xpbd") w.integrator = TOFU_INTEGRATOR_XPBD;
-  else error(o.path("integrator"), "must be one of exponential, symplectic_euler, implicit_euler, xpbd, got \"" +
-                                       integrator + "\"");
+  const tofu::Integrator* current = tofu::find_integrator(w.integrator);
+  const std::string integrator = o.string("integrator", current ? current->name : "exponential");
+  if (const tofu::Integrator* row = tofu::find_integrator(integrator.c_str()))
+    w.integrator = row->id;
+  else
+    error(o.path("integrator"), std::string("must be one of ") + tofu::integrator_names() + ", got \"" + integrator +
+                                    "\"");
   w.solver_iterations = o.integer("solver_iterations", w.solver_iterations, 0, 1000000);
   w.solver_tolerance = o.non_negative("solver_tolerance", w.solver_tolerance);
   w.threads = o.integer("threads", w.threads, 1, 64);
+  w.guard = o.boolean("guard", w.guard != 0) ? 1 : 0;
   o.vector("gravity", w.gravity, 3);
   w.ground_height = o.number("ground_height", w.ground_height);
   w.force_filter_window = o.integer("force_filter_window", w.force_filter_window, 1, 10000);

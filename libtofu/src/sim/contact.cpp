@@ -75,28 +75,23 @@ Eigen::Vector3d elastic_force_at(const tofu_world& w, uint32_t i) {
 }
 
 // Every move of a node by a body goes through here, so the tick guard knows
-// how much energy the tool and the ground put in (TOFU_FEATURE_ENERGY).
+// how much energy the tool and the ground put in, and the force cache which
+// nodes moved.
 void set_node(tofu_world& w, uint32_t i, const Eigen::Vector3d& x, const Eigen::Vector3d& v) {
   double* xi = &w.positions[3 * size_t(i)];
   double* vi = &w.velocities[3 * size_t(i)];
   if (xi[0] == x[0] && xi[1] == x[1] && xi[2] == x[2] && vi[0] == v[0] && vi[1] == v[1] && vi[2] == v[2])
     return;  // a node resting on its body: nothing changes
-  // (The solid model integrates by symplectic Euler, whose guard does not
-  // book energy: docs/architecture.md.)
-  const bool track = (w.def.features & TOFU_FEATURE_ENERGY) && !w.solid;
-  if (track) w.energy_from_bodies -= local_energy(w, i);
+  // (Only for an integrator the guard holds to an energy policy:
+  // sim/integrators.h.)
+  const bool track = guard_books_energy(w);
+  if (track) w.guard.ledger.from_bodies -= local_energy(w, i);
   for (int d = 0; d < 3; ++d) {
     w.positions[3 * size_t(i) + d] = x[d];
     w.velocities[3 * size_t(i) + d] = v[d];
   }
-  if (track) w.energy_from_bodies += local_energy(w, i);
-  // The spring forces of this node's springs are stale now (spring_pass.h).
-  if (w.spring_forces_ready) {
-    if (w.moved_nodes.size() < w.moved_nodes.capacity())
-      w.moved_nodes.push_back(i);
-    else
-      w.spring_forces_ready = false;  // more moves than nodes: a full pass is as cheap
-  }
+  if (track) w.guard.ledger.from_bodies += local_energy(w, i);
+  w.force_cache.mark_moved(i);  // this node's springs' forces are stale now
 }
 
 // The friction cone: stuck (carried with the body) while |f_t| <= mu_s f_n,

@@ -1,6 +1,6 @@
-// Energy bookkeeping (TOFU_FEATURE_ENERGY): kinetic sum m v^2/2; potential
-// = elastic sum k (l - l0)^2/2 over live springs + gravity -m g.x (zero at
-// the origin).
+// The energies (for the report with TOFU_FEATURE_ENERGY, and for the tick
+// guard's energy test): kinetic sum m v^2/2; potential = elastic sum
+// k (l - l0)^2/2 over live springs + gravity -m g.x (zero at the origin).
 #include <cmath>
 
 #include "sim/spring_law.h"
@@ -30,24 +30,24 @@ void update_energy(tofu_world& w, double elastic) {
     compute_solid_forces(w, true);
     elastic = w.solid->elastic_energy;
   }
-  if (elastic >= 0) {
-    w.report.kinetic_energy = kinetic;
-    w.report.potential_energy = potential + elastic;
-    w.elastic_energy = elastic;
-    return;
+  if (elastic < 0) {
+    const double half_k = 0.5 * w.def.material.spring_k;
+    elastic = 0;
+    for (size_t e = 0; e < s; ++e) {
+      if (!w.spring_alive[e]) continue;
+      const double* a = x + 3 * size_t(mesh.springs[2 * e]);
+      const double* b = x + 3 * size_t(mesh.springs[2 * e + 1]);
+      elastic += spring_energy(spring_of(b[0] - a[0], b[1] - a[1], b[2] - a[2], mesh.rest_lengths[e]), half_k);
+    }
   }
-  const double half_k = 0.5 * w.def.material.spring_k;
-  double elastic_sum = 0;
-  for (size_t e = 0; e < s; ++e) {
-    if (!w.spring_alive[e]) continue;
-    const double* a = x + 3 * size_t(mesh.springs[2 * e]);
-    const double* b = x + 3 * size_t(mesh.springs[2 * e + 1]);
-    elastic_sum += spring_energy(spring_of(b[0] - a[0], b[1] - a[1], b[2] - a[2], mesh.rest_lengths[e]), half_k);
+  Energies& now = w.guard.ledger.energy;
+  now.kinetic = kinetic;
+  now.potential = potential + elastic;
+  now.elastic = elastic;
+  if (w.def.features & TOFU_FEATURE_ENERGY) {
+    w.report.kinetic_energy = now.kinetic;
+    w.report.potential_energy = now.potential;
   }
-  potential += elastic_sum;
-  w.elastic_energy = elastic_sum;
-  w.report.kinetic_energy = kinetic;
-  w.report.potential_energy = potential;
 }
 
 }  // namespace tofu

@@ -24,22 +24,16 @@ struct ImplicitSolver {
   // the block (its three columns are contiguous): diag[3 i + r], and per
   // spring the (a, b) and (b, a) blocks.
   std::vector<int> diag, upper, lower;
-  Eigen::VectorXd rhs, dv, kv;
+  Eigen::VectorXd rhs, kv;  // (the warm start, dv, is state: w.implicit_warm_start)
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> cg;
 };
 
 void destroy_implicit_solver(ImplicitSolver* s) { delete s; }
 
-// The warm start (the last dv, 3n doubles), for checkpoints (io/checkpoint.cpp).
-double* implicit_warm_start(ImplicitSolver& s, size_t* size) {
-  *size = size_t(s.dv.size());
-  return s.dv.data();
-}
-
 size_t implicit_solver_bytes(const ImplicitSolver& s) {
   const size_t matrix = size_t(s.matrix.nonZeros()) * (sizeof(double) + sizeof(int)) +
                         size_t(s.matrix.outerSize() + 1) * sizeof(int);
-  const size_t vectors = size_t(s.rhs.size() + s.dv.size() + s.kv.size()) * sizeof(double);
+  const size_t vectors = size_t(s.rhs.size() + s.kv.size()) * sizeof(double);
   const size_t blocks = (s.diag.capacity() + s.upper.capacity() + s.lower.capacity()) * sizeof(int);
   return matrix + vectors + blocks;  // (the preconditioner's diagonal: one more vector)
 }
@@ -91,8 +85,8 @@ tofu_status create_implicit_solver(tofu_world& w) {
     }
   }
   solver->rhs.setZero(3 * n);
-  solver->dv.setZero(3 * n);
   solver->kv.setZero(3 * n);
+  w.implicit_warm_start.assign(3 * size_t(n), 0.0);
   solver->cg.setMaxIterations(w.def.solver_iterations ? int(w.def.solver_iterations) : 200);
   solver->cg.setTolerance(w.def.solver_tolerance > 0 ? w.def.solver_tolerance : 1e-10);
   w.implicit = std::move(solver);
@@ -147,7 +141,8 @@ tofu_status integrate_implicit_euler(tofu_world& w) {
     if (c.hold == kSliding) sv.rhs.segment<3>(3 * size_t(c.node)) += h * c.slide_force;
 
   sv.cg.compute(sv.matrix);
-  sv.dv = sv.cg.solveWithGuess(sv.rhs, sv.dv);
+  Eigen::Map<Eigen::VectorXd> dv(w.implicit_warm_start.data(), Eigen::Index(3 * n));
+  dv = sv.cg.solveWithGuess(sv.rhs, dv);
   if (sv.cg.info() != Eigen::Success || !std::isfinite(sv.cg.error()))
     return fail(TOFU_E_UNSTABLE, "implicit Euler: conjugate gradient did not converge in %ld iterations "
                 "(relative residual %g, tolerance %g)", long(sv.cg.iterations()), sv.cg.error(), sv.cg.tolerance());
@@ -155,7 +150,7 @@ tofu_status integrate_implicit_euler(tofu_world& w) {
   for (size_t i = 0; i < n; ++i) {
     if (hold[i] == kStuck) continue;
     for (int r = 0; r < 3; ++r) {
-      v[3 * i + r] += sv.dv[3 * i + r];
+      v[3 * i + r] += dv[3 * i + r];
       xw[3 * i + r] += h * v[3 * i + r];
     }
   }

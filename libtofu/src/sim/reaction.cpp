@@ -11,7 +11,8 @@
 
 namespace tofu {
 
-void update_reaction_force(tofu_world& w, bool spring_forces_current) {
+void update_reaction_force(tofu_world& w) {
+  const bool spring_forces_current = w.force_cache.exact();
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   size_t touching = 0;
   for (const Contact& c : w.contacts) {

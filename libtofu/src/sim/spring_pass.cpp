@@ -64,7 +64,12 @@ void run_part(void* context, unsigned part, unsigned parts) {
 
 SpringPassResult spring_pass(tofu_world& w, const SpringPassOptions& o) {
   const tofu_mesh& mesh = *w.mesh;
-  w.spring_forces_ready = false;
+  // With eq 5, the stored forces are those of the positions after the
+  // pass; without, a cut may have made them stale.
+  if (o.forces)
+    w.force_cache.mark_current();
+  else
+    w.force_cache.invalidate();
   PassJob job{&w, range_fn(o),
               Pass{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(), w.cut_length_squared.data(),
                    w.spring_alive.data(), w.def.material.spring_k, 0.5 * w.def.material.spring_k,
@@ -94,12 +99,12 @@ void patch_spring_forces(tofu_world& w) {
   const tofu_mesh& mesh = *w.mesh;
   Pass p{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(), nullptr,
          w.spring_alive.data(), w.def.material.spring_k, 0.5 * w.def.material.spring_k, w.spring_force.data()};
-  for (uint32_t i : w.moved_nodes)
+  for (uint32_t i : w.force_cache.moved())
     for (uint32_t j = mesh.node_spring_offset[i]; j < mesh.node_spring_offset[i + 1]; ++j) {
       const size_t e = mesh.node_spring_slot[j] >> 1;
       springs<double, false, false, true>(p, e, e + 1);
     }
-  w.moved_nodes.clear();
+  w.force_cache.mark_current();
 }
 
 // Row widths: the largest count at a node, but at most kMaxRowWidth, so a
@@ -141,7 +146,6 @@ void build_spring_gather(tofu_world& w) {
   }
   w.spring_force.assign(4 * (s + 1), 0.0);
   w.block_elastic.assign((s + kBlockSprings - 1) / kBlockSprings, 0.0);
-  w.moved_nodes.reserve(n);
 }
 
 Eigen::Vector3d spring_force_at(const tofu_world& w, uint32_t node) {

@@ -40,8 +40,8 @@ SpringPassResult spring_pass(tofu_world& w, const SpringPassOptions& options);
 
 inline void compute_spring_forces(tofu_world& w) { spring_pass(w, SpringPassOptions{}); }
 
-// Eq 5 again for the springs of w.moved_nodes only (nodes moved since the
-// last pass); w.spring_forces_ready says the other springs are current.
+// Eq 5 again for the springs of the nodes moved since the last pass
+// (w.force_cache.moved(); the cache says the other springs are current).
 void patch_spring_forces(tofu_world& w);
 
 // In a build with TOFU_TEST_HOOKS, TOFU_FRESH_SPRING_FORCES=1 in the

@@ -4,13 +4,15 @@
 // springs at the current positions), is found by power iteration; its
 // damping rate a = c/m is the mass-weighted mean of c_i/m_i over that mode.
 // One substep of the integrator applied to x'' + a x' + omega^2 x = 0 is a
-// 2x2 linear map; the step is stable while its spectral radius is <= 1, and
+// 2x2 linear map (its row's stability map, sim/integrators.cpp); the step
+// is stable while its spectral radius is <= 1, and
 // the largest such h, times the substeps, is the answer.
 #include <cmath>
 #include <complex>
 #include <limits>
 
 #include "core/error.h"
+#include "sim/integrators.h"
 #include "sim/spring_law.h"
 #include "sim/world.h"
 
@@ -92,19 +94,10 @@ Mode fastest_mode(const tofu_world& w) {
 }
 
 // Spectral radius of the integrator's one-substep map for the mode.
-double amplification(tofu_integrator integrator, const Mode& m, double h) {
-  const double w2 = m.omega2, a = m.rate;
-  double a11, a12, a21, a22;
-  if (integrator == TOFU_INTEGRATOR_EXPONENTIAL) {
-    const double y = a * h;
-    const double phi = y > 0 ? -std::expm1(-y) / a : h;
-    const double drift = y > 1e-4 ? (y + std::expm1(-y)) / (y * y) : 0.5 - y / 6;  // (h - phi)/(a h^2)
-    a11 = 1 - w2 * h * h * drift, a12 = phi, a21 = -w2 * phi, a22 = std::exp(-y);
-  } else {  // symplectic Euler with implicit damping
-    const double d = 1.0 / (1.0 + a * h);
-    a11 = 1 - w2 * h * h * d, a12 = h * d, a21 = -w2 * h * d, a22 = d;
-  }
-  const double trace = a11 + a22, det = a11 * a22 - a12 * a21;
+double amplification(StabilityMap map, const Mode& m, double h) {
+  double a[4];
+  map(m.omega2, m.rate, h, a);
+  const double trace = a[0] + a[3], det = a[0] * a[3] - a[1] * a[2];
   const std::complex<double> root = std::sqrt(std::complex<double>(trace * trace / 4 - det));
   return std::max(std::abs(trace / 2 + root), std::abs(trace / 2 - root));
 }
@@ -115,8 +108,8 @@ double amplification(tofu_integrator integrator, const Mode& m, double h) {
 // for the unconditionally stable ones and for a network with no live spring.
 double stable_substep(const tofu_world& w) {
   const double unbounded = std::numeric_limits<double>::infinity();
-  const auto integrator = tofu_integrator(w.def.integrator);
-  if (integrator == TOFU_INTEGRATOR_IMPLICIT_EULER || integrator == TOFU_INTEGRATOR_XPBD) return unbounded;
+  const StabilityMap integrator = integrator_of(w).stability;
+  if (!integrator) return unbounded;
   const Mode mode = fastest_mode(w);
   if (!(mode.omega2 > 0)) return unbounded;
   // Walk h up until the map first amplifies, then bisect that crossing.

@@ -11,6 +11,8 @@
 
 #include "core/aligned.h"
 #include "mesh/mesh.h"
+#include "sim/force_cache.h"
+#include "sim/guard.h"
 #include "sim/pose.h"
 #include "sim/solid.h"
 #include "sim/tool_shape.h"
@@ -87,18 +89,13 @@ struct SpringGather {
   std::vector<uint32_t> overflow;
 };
 
-// Everything a failed tick must put back.
-struct Snapshot {
-  std::vector<double> positions, velocities;
-  std::vector<uint8_t> spring_alive;
-  std::vector<Contact> contacts;
-  std::vector<uint8_t> hold;
-};
-
 struct VisibleSurface;  // sim/visible_surface.h
 
 }  // namespace tofu
 
+// The members that are state (changed by ticks and by the caller) are
+// listed once in sim/world_state.h, which drives the guard's snapshot,
+// checkpoints, set_state and tofu_world_memory_bytes; a new one goes there.
 struct tofu_world {
   const tofu_mesh* mesh = nullptr;
   tofu_world_def def{};
@@ -118,12 +115,14 @@ struct tofu_world {
   tofu::SpringGather gather;
   std::vector<double> block_elastic;         // per block of kBlockSprings, J
   std::unique_ptr<tofu::WorkerPool> pool;    // def.threads > 1 only
-  // spring_force is current for the positions but for the nodes listed in
-  // moved_nodes (moved by the tool and the ground since the last pass).
-  bool spring_forces_ready = false;
-  std::vector<uint32_t> moved_nodes;         // capacity n, never grown in a tick
+  // Whether spring_force (the solid model: solid->force) is that of the
+  // positions, and where bodies moved nodes since (sim/force_cache.h).
+  tofu::ForceCache force_cache;
   tofu::ExponentialConstants exponential;  // TOFU_INTEGRATOR_EXPONENTIAL only
   std::unique_ptr<tofu::ImplicitSolver, tofu::ImplicitSolverDeleter> implicit;  // _IMPLICIT_EULER only
+  // Implicit Euler's warm start: the last substep's dv (3n), state (a
+  // resumed run iterates as the straight one); empty for the others.
+  std::vector<double> implicit_warm_start;
   std::unique_ptr<tofu::XpbdState> xpbd;    // TOFU_INTEGRATOR_XPBD only
   // Symplectic Euler and XPBD: per node exp(-c h / m), the damping over a substep.
   std::vector<double> damping_decay;
@@ -146,16 +145,11 @@ struct tofu_world {
   std::atomic<bool> cancel_requested{false};
 
   tofu_step_report report{};
-  tofu::Snapshot before_tick;  // for the rollback of a rejected tick
-  // Energy the tool and the ground put in during this tick (contact.cpp),
-  // for the tick guard; J.
-  double energy_from_bodies = 0;
-  double elastic_energy = 0;  // of the live springs at the end of the last tick, J
-  double energy_budget = 0;   // kinetic + elastic at creation/set_state + all put in since, J
-  double energy_floor = 0;    // gains below this never count: 1e-6 (M |g| L + k L^2), J
+  // The tick guard's snapshot and ledger (sim/guard.h).
+  tofu::Guard guard;
   // The object's size: the diagonal of its rest positions' bounding box, m.
   // Parts of it moving apart by more than this in one tick have flown off
-  // (the tick guard's kinematic test, tick.cpp).
+  // (the tick guard's kinematic test, sim/guard.cpp).
   double object_size = 0;
 
   // The visible surface's buffers (sim/visible_surface.cpp), made by the
@@ -198,11 +192,12 @@ void integrate_xpbd(tofu_world& w);
 double stable_substep(const tofu_world& w);
 double largest_eigenvalue(size_t dimension, const std::function<void(const std::vector<double>&, std::vector<double>&)>& apply,
                           int max_iterations, double tolerance, std::vector<double>& q);
-// reaction.cpp (step 5, eqs 6-7); spring_forces_current: w.spring_force
-// holds eq 5 for the current positions (the tick's closing pass made it).
-void update_reaction_force(tofu_world& w, bool spring_forces_current);
-// energy.cpp: kinetic + potential into the report; elastic < 0 means
-// "sum the springs here", else it was summed by the cutting pass.
+// reaction.cpp (step 5, eqs 6-7): from the stored forces when the force
+// cache says they are the positions', else afresh.
+void update_reaction_force(tofu_world& w);
+// energy.cpp: kinetic + potential into the guard's ledger, and into the
+// report with TOFU_FEATURE_ENERGY; elastic < 0 means "sum the springs
+// here", else it was summed by the closing pass.
 void update_energy(tofu_world& w, double elastic = -1.0);
 
 }  // namespace tofu

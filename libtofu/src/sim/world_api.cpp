@@ -6,8 +6,9 @@
 
 #include "core/abi.h"
 #include "core/error.h"
+#include "sim/integrators.h"
 #include "sim/visible_surface.h"
-#include "sim/world.h"
+#include "sim/world_state.h"
 
 namespace {
 
@@ -57,7 +58,8 @@ tofu_status validate(const tofu_world_def& d) {
       return fail(TOFU_E_INVALID_ARGUMENT, "material.absolute_damping must be >= 0 1/s, got %g", m.absolute_damping);
     if (!(std::isfinite(m.fracture_length) && m.fracture_length >= 0))
       return fail(TOFU_E_INVALID_ARGUMENT, "material.fracture_length must be >= 0 m (0: no scaling), got %g", m.fracture_length);
-    if (d.integrator != TOFU_INTEGRATOR_SYMPLECTIC_EULER)
+    const tofu::Integrator* integrator = tofu::find_integrator(d.integrator);
+    if (integrator && !integrator->solid_model)
       return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not available with material.model TOFU_MODEL_SOLID: use "
                   "TOFU_INTEGRATOR_SYMPLECTIC_EULER (docs/material.md says why)", d.integrator);
   }
@@ -66,9 +68,8 @@ tofu_status validate(const tofu_world_def& d) {
   if (m.friction_dynamic > m.friction_static) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic (%g) must not exceed material.friction_static (%g)", m.friction_dynamic, m.friction_static);
   if (!(finite_positive(d.time_step) && d.time_step <= 1.0)) return fail(TOFU_E_INVALID_ARGUMENT, "time_step must be in (0, 1] s, got %g", d.time_step);
   if (d.substeps > kMaxSubsteps) return fail(TOFU_E_INVALID_ARGUMENT, "substeps must be in [0, %u] (0: as many as the stable step needs), got %u", kMaxSubsteps, d.substeps);
-  if (const int integrator = d.integrator;
-      integrator < TOFU_INTEGRATOR_EXPONENTIAL || integrator > TOFU_INTEGRATOR_XPBD)
-    return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not a tofu_integrator", integrator);
+  if (!tofu::find_integrator(d.integrator))
+    return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not a tofu_integrator", int(d.integrator));
   if (d.solver_iterations > 1000000) return fail(TOFU_E_INVALID_ARGUMENT, "solver_iterations must be <= 1000000 (0: the integrator's default), got %u", d.solver_iterations);
   if (!(std::isfinite(d.solver_tolerance) && d.solver_tolerance >= 0 && d.solver_tolerance < 1))
     return fail(TOFU_E_INVALID_ARGUMENT, "solver_tolerance must be in [0, 1) (0: the default 1e-10), got %g", d.solver_tolerance);
@@ -79,6 +80,7 @@ tofu_status validate(const tofu_world_def& d) {
   if (!std::isfinite(d.ground_height)) return fail(TOFU_E_INVALID_ARGUMENT, "ground_height must be finite, got %g", d.ground_height);
   if (d.force_filter_window < 1 || d.force_filter_window > 10000) return fail(TOFU_E_INVALID_ARGUMENT, "force_filter_window must be in [1, 10000] ticks, got %u", d.force_filter_window);
   if (d.features & ~uint32_t(TOFU_FEATURE_ALL)) return fail(TOFU_E_INVALID_ARGUMENT, "features has unknown bits 0x%x", d.features & ~uint32_t(TOFU_FEATURE_ALL));
+  if (d.guard > 1) return fail(TOFU_E_INVALID_ARGUMENT, "guard must be 1 (on, the default) or 0 (off), got %u", d.guard);
   return TOFU_OK;
 }
 
@@ -133,6 +135,7 @@ extern "C" tofu_world_def tofu_world_def_paper(void) {
   d.force_filter_window = 5;
   d.features = TOFU_FEATURE_ALL;
   d.threads = 1;
+  d.guard = 1;
   return d;
 }
 
@@ -203,10 +206,9 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   if (threads > 1) w->pool = std::make_unique<tofu::WorkerPool>(unsigned(threads));
   // substeps 0: as many as the integrator's stable step needs, with a
   // margin for the stiffening of a deformed state (0.8 of it).
-  const bool explicit_integrator = def->integrator == TOFU_INTEGRATOR_EXPONENTIAL ||
-                                   def->integrator == TOFU_INTEGRATOR_SYMPLECTIC_EULER;
+  const tofu::Integrator& integrator = *tofu::find_integrator(def->integrator);
   double stable = std::numeric_limits<double>::infinity();
-  if (explicit_integrator && (def->substeps == 0 || def->integrator == TOFU_INTEGRATOR_SYMPLECTIC_EULER))
+  if (integrator.stability && (def->substeps == 0 || integrator.refused_past_stable_step))
     stable = solid ? tofu::solid_stable_substep(*w) : tofu::stable_substep(*w);
   if (!std::isnan(stable) && !(stable > 0))
     return fail(TOFU_E_INVALID_ARGUMENT, "the stable time step of this mesh and material is %g s: the material is too "
@@ -221,17 +223,8 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   }
   w->substep = def->time_step / w->def.substeps;
   if (!(w->substep > 0)) return fail(TOFU_E_INVALID_ARGUMENT, "time_step / substeps underflows to 0");
-  switch (def->integrator) {  // each integrator allocates only its own state
-    case TOFU_INTEGRATOR_EXPONENTIAL: tofu::compute_exponential_constants(*w); break;
-    case TOFU_INTEGRATOR_SYMPLECTIC_EULER: tofu::compute_damping_decay(*w); break;
-    case TOFU_INTEGRATOR_IMPLICIT_EULER:
-      if (tofu_status st = tofu::create_implicit_solver(*w); st != TOFU_OK) return st;
-      break;
-    case TOFU_INTEGRATOR_XPBD:
-      tofu::compute_damping_decay(*w);
-      tofu::create_xpbd_state(*w);
-      break;
-  }
+  // Each integrator allocates only its own state.
+  if (tofu_status st = integrator.create(*w); st != TOFU_OK) return st;
   if (!solid && (def->features & TOFU_FEATURE_CUTTING)) {
     const double lp = def->material.stretch_limit;
     w->cut_length_squared.resize(s);
@@ -245,31 +238,20 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
   // Every node may be held at once: reserving that keeps the tick free of
   // allocation (and the rollback copy the same size).
   w->contacts.reserve(n);
-  w->before_tick.contacts.reserve(n);
+  w->force_cache.reserve(n);
   w->report.struct_size = sizeof(tofu_step_report);
   w->report.springs_alive = s;
-  // Symplectic Euler past its stable step only multiplies round-off until
-  // the values explode while staying finite for a while: refuse it here.
-  if (def->integrator == TOFU_INTEGRATOR_SYMPLECTIC_EULER && w->substep > stable)
+  // Past its stable step (symplectic Euler: sim/integrators.cpp says why).
+  if (integrator.refused_past_stable_step && w->substep > stable)
     return fail(TOFU_E_INVALID_ARGUMENT, "integrator symplectic Euler is unstable at time_step / substeps = %g s for "
                 "this mesh and material (its stable step is %g s): raise substeps to at least %.0f (or 0: automatic)%s",
                 w->substep, stable, std::ceil(def->time_step / stable),
                 solid ? "" : ", or use TOFU_INTEGRATOR_EXPONENTIAL or TOFU_INTEGRATOR_IMPLICIT_EULER");
-  if (solid) tofu::compute_solid_forces(*w, true);
-  w->spring_forces_ready = solid;  // the solid's forces are those of the state now
-  if (def->features & TOFU_FEATURE_ENERGY) {
-    tofu::update_energy(*w);
-    w->energy_budget = w->report.kinetic_energy + w->elastic_energy;
-    // The scale of the energies in play: lifting the object by one spring,
-    // stretching one spring (or one element) by its length.
-    double mean_rest = 0;
-    for (double l : mesh->rest_lengths) mean_rest += l;
-    mean_rest /= double(std::max<size_t>(1, s));
-    const double g = std::sqrt(def->gravity[0] * def->gravity[0] + def->gravity[1] * def->gravity[1] +
-                               def->gravity[2] * def->gravity[2]);
-    const double stiffness = solid ? def->material.youngs_modulus * mean_rest : def->material.spring_k;
-    w->energy_floor = 1e-6 * (object_mass(*w) * g * mean_rest + stiffness * mean_rest * mean_rest);
+  if (solid) {
+    tofu::compute_solid_forces(*w, true);
+    w->force_cache.mark_current();  // the solid's forces are those of the state now
   }
+  tofu::guard_create(*w, object_mass(*w));
   *out = w.release();
   return TOFU_OK;
   TOFU_GUARD_END
@@ -381,22 +363,32 @@ size_t bytes_of(const std::vector<T, A>& v) {
 }
 }  // namespace
 
+// The arrays of the state (and the guard's copy of them), of what the world
+// derives from it and of what it made at creation, as sim/world_state.h
+// lists them; the integrators' and the solid model's own.
 extern "C" size_t tofu_world_memory_bytes(const tofu_world* w) {
   if (!w) return 0;
-  const tofu::ExponentialConstants& k = w->exponential;
-  const tofu::Snapshot& b = w->before_tick;
-  return sizeof(tofu_world) + bytes_of(w->positions) + bytes_of(w->velocities) + bytes_of(w->spring_alive) +
-         bytes_of(w->masses) + bytes_of(w->damping) + bytes_of(w->hold) + bytes_of(w->spring_force) +
-         bytes_of(w->gather.rows) + bytes_of(w->gather.overflow_offset) + bytes_of(w->gather.overflow_split) +
-         bytes_of(w->gather.overflow) + bytes_of(w->moved_nodes) + bytes_of(w->block_elastic) +
-         bytes_of(k.decay) + bytes_of(k.velocity_to_position) + bytes_of(k.force_to_velocity) +
-         bytes_of(k.force_to_position) + bytes_of(w->damping_decay) + bytes_of(w->cut_length_squared) + bytes_of(w->contacts) +
-         bytes_of(w->force_history) + bytes_of(b.positions) + bytes_of(b.velocities) +
-         bytes_of(b.spring_alive) + bytes_of(b.contacts) + bytes_of(b.hold) +
-         (w->xpbd ? bytes_of(w->xpbd->previous) + bytes_of(w->xpbd->lambda) : 0) +
-         (w->implicit ? tofu::implicit_solver_bytes(*w->implicit) : 0) +
-         (w->visible_surface ? w->visible_surface->memory_bytes() : 0) +
-         (w->solid ? w->solid->memory_bytes() : 0);
+  using tofu::heap_bytes;
+  size_t bytes = sizeof(tofu_world) + sizeof(tofu::WorldState);
+#define TOFU_STATE_BYTES(id, path, member, width, since, tick, set) \
+  bytes += heap_bytes(w->member) + heap_bytes(w->guard.before->id);
+  TOFU_WORLD_STATE(TOFU_STATE_BYTES)
+#undef TOFU_STATE_BYTES
+#define TOFU_MEMBER_BYTES(member) bytes += heap_bytes(w->member);
+  TOFU_WORLD_DERIVED(TOFU_MEMBER_BYTES)
+  TOFU_WORLD_CONSTANT(TOFU_MEMBER_BYTES)
+#undef TOFU_MEMBER_BYTES
+  if (w->solid) {
+    bytes += sizeof(tofu::SolidState);
+#define TOFU_SOLID_BYTES(member) bytes += heap_bytes(w->solid->member);
+    TOFU_SOLID_DERIVED(TOFU_SOLID_BYTES)
+    TOFU_SOLID_CONSTANT(TOFU_SOLID_BYTES)
+#undef TOFU_SOLID_BYTES
+  }
+  if (w->xpbd) bytes += sizeof(tofu::XpbdState) + heap_bytes(w->xpbd->previous) + heap_bytes(w->xpbd->lambda);
+  if (w->implicit) bytes += tofu::implicit_solver_bytes(*w->implicit);
+  if (w->visible_surface) bytes += w->visible_surface->memory_bytes();
+  return bytes;
 }
 
 extern "C" tofu_status tofu_world_set_state(tofu_world* w, const double* positions,
@@ -412,15 +404,23 @@ extern "C" tofu_status tofu_world_set_state(tofu_world* w, const double* positio
         return fail(TOFU_E_INVALID_ARGUMENT, "%s[%zu] (node %zu) is not finite",
                     a == positions ? "positions" : "velocities", i, i / 3);
   }
-  if (positions) std::memmove(w->positions.data(), positions, n3 * sizeof(double));
-  if (velocities) std::memmove(w->velocities.data(), velocities, n3 * sizeof(double));
-  for (const auto& c : w->contacts) w->hold[c.node] = tofu::kFree;
-  w->contacts.clear();
-  w->spring_forces_ready = false;
-  if (w->def.features & TOFU_FEATURE_ENERGY) {
-    tofu::update_energy(*w);
-    w->energy_budget = w->report.kinetic_energy + w->elastic_energy;
-  }
+  // Each entry of the state as sim/world_state.h says.
+  const double* given_positions = positions;
+  const double* given_velocities = velocities;
+  bool restart = false;
+#define TOFU_SET_kGiven(id, member) tofu::set_given(w->member, given_##id);
+#define TOFU_SET_kCleared(id, member) tofu::clear_state(w->member);
+#define TOFU_SET_kRestarted(id, member) restart = true;
+#define TOFU_SET_kKept(id, member)
+#define TOFU_SET(id, path, member, width, since, tick, set) TOFU_SET_##set(id, member)
+  TOFU_WORLD_STATE(TOFU_SET)
+#undef TOFU_SET
+#undef TOFU_SET_kKept
+#undef TOFU_SET_kRestarted
+#undef TOFU_SET_kCleared
+#undef TOFU_SET_kGiven
+  w->force_cache.invalidate();
+  if (restart) tofu::guard_restart(*w);
   return TOFU_OK;
 }
 
