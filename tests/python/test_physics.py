@@ -99,3 +99,37 @@ def test_short_cube_press_cuts_springs():
     assert int(world.spring_alive.sum()) == world.report.springs_alive
     assert forces[-100:, 1].mean() > 0  # pressed down, the stick feels +Y
     assert np.all(np.isfinite(world.positions))
+
+
+def test_the_guard_is_its_own_setting_not_the_energy_feature():
+    # The network at three times its stable tau, kicked: it blows up. With the
+    # energy feature off the guard (on by default) still refuses that tick
+    # and rolls it back; with guard=False every tick runs on through it.
+    mesh = libtofu.Mesh.box(size=(0.012, 0.012, 0.012), spacing=0.004)
+    quiet = libtofu.Feature.ALL & ~libtofu.Feature.GROUND & ~libtofu.Feature.ENERGY
+
+    def world(**more):
+        return libtofu.World(mesh, model="paper", gravity=(0.0, 0.0, 0.0), features=quiet,
+                             material=libtofu.Material.paper(damping_alpha=0.05), **more)
+
+    tau = 3 * world().stable_time_step()
+    kick = 1e-4 * np.sin(1.7 * np.arange(3 * mesh.node_count)).reshape(-1, 3)
+    guarded = world(time_step=tau)
+    assert guarded.guard is True
+    guarded.set_state(velocities=kick)
+    with pytest.raises(libtofu.Unstable, match="energy grew"):
+        for _ in range(2000):
+            before = guarded.positions.copy()
+            guarded.step()
+    assert np.array_equal(guarded.positions, before)  # rolled back
+    assert guarded.report.kinetic_energy == 0.0  # the report holds no energies
+
+    unguarded = world(time_step=tau, guard=False)
+    assert unguarded.guard is False
+    unguarded.set_state(velocities=kick)
+    with np.errstate(all="ignore"):
+        for _ in range(2000):
+            unguarded.step()
+            if not np.all(np.abs(unguarded.positions) < 1.0):
+                break
+        assert not np.all(np.abs(unguarded.positions) < 1.0)  # blown up, never refused

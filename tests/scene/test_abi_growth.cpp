@@ -135,6 +135,29 @@ TEST(AbiGrowth, ASmallerDefGetsTheDefaultsPastItsSize) {
   }
 }
 
+// A caller built before tofu_world_def.guard (its def ends at threads) gets
+// the guard on, as it had then; a caller's 0 past its size is not read.
+TEST(AbiGrowth, ADefOlderThanTheGuardGetsTheGuardOn) {
+  MeshPtr mesh = [] {
+    tofu_mesh_def d = tofu_mesh_def_default();
+    d.spacing = 0.006;
+    tofu_mesh* m = nullptr;
+    EXPECT_EQ(tofu_mesh_build(&d, &m), TOFU_OK) << tofu_last_error();
+    return MeshPtr(m);
+  }();
+  const tofu_world_def older = smaller_def<tofu_world_def>(
+      tofu_world_def_paper(), offsetof(tofu_world_def, guard), [](tofu_world_def& d) { d.guard = 0; });
+  tofu_world* raw = nullptr;
+  ASSERT_EQ(tofu_world_create(mesh.get(), &older, &raw), TOFU_OK) << tofu_last_error();
+  WorldPtr w(raw);
+  tofu_world_def got{};
+  got.struct_size = sizeof got;
+  ASSERT_EQ(tofu_world_get_def(w.get(), &got), TOFU_OK);
+  EXPECT_EQ(got.guard, 1u);
+  EXPECT_EQ(tofu_world_def_default().guard, 1u);
+  EXPECT_EQ(tofu_world_def_paper().guard, 1u);
+}
+
 TEST(AbiGrowth, AnOutputIsWrittenToAtMostTheCallersSize) {
   MeshPtr mesh = cube(0.006);
   WorldPtr w = world(mesh.get());

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -490,6 +491,83 @@ TEST(Checkpoint, Format2FilesStillLoad) {
   WorldPtr other = world(mesh.get(), def);
   EXPECT_EQ(tofu_world_load(other.get(), TOFU_TEST_DATA_DIR "/checkpoint_format2.h5"), TOFU_E_STATE);
   EXPECT_NE(std::string(tofu_last_error()).find("saved with gravity[1] = -9.81"), std::string::npos)
+      << tofu_last_error();
+}
+
+// Implicit Euler's warm start (its last dv) is state: a resumed run's
+// conjugate gradient starts from the straight run's guess and ends in the
+// same bits. With the energy feature off too, where the guard's energies
+// come from the checkpoint's /guard, not the report.
+TEST(Checkpoint, ResumedImplicitRunIsBitIdentical) {
+  MeshPtr mesh = cube();
+  const tofu_tool_def stick = tofu_tool_round_stick();
+  const std::string dir = work_dir("checkpoint_implicit");
+  for (bool energy : {true, false}) {
+    SCOPED_TRACE(energy ? "energy on" : "energy off");
+    tofu_world_def def = tofu_world_def_paper();
+    def.integrator = TOFU_INTEGRATOR_IMPLICIT_EULER;
+    if (!energy) def.features &= ~uint32_t(TOFU_FEATURE_ENERGY);
+    WorldPtr a = world(mesh.get(), def);
+    ASSERT_EQ(tofu_world_set_tool(a.get(), &stick), TOFU_OK);
+    press(a.get(), 0, 300, 0.01);
+    const std::string ck = dir + "/at300.h5";
+    ASSERT_EQ(tofu_world_save(a.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+    press(a.get(), 300, 500, 0.01);
+    WorldPtr b = world(mesh.get(), def);
+    ASSERT_EQ(tofu_world_set_tool(b.get(), &stick), TOFU_OK);
+    ASSERT_EQ(tofu_world_load(b.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+    press(b.get(), 300, 500, 0.01);
+    expect_same_state(a.get(), b.get(), mesh.get());
+  }
+}
+
+// A format-3 checkpoint (made here from a format-4 one: no def attribute
+// `guard`, no guard energies) still loads: its guard energies are the
+// report's, so the resumed run refuses the ticks the straight one does and
+// ends in the same bits. A world with the guard off refuses it (format 3's
+// guard was always on).
+void downgrade_to_format3(const std::string& path) {
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const uint32_t three = 3;
+  hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_UINT32, &three);
+  H5Aclose(a);
+  EXPECT_GE(H5Adelete(f, "guard"), 0);
+  hid_t g = H5Gopen2(f, "guard", H5P_DEFAULT);
+  EXPECT_GE(H5Adelete(g, "kinetic_energy"), 0);
+  EXPECT_GE(H5Adelete(g, "potential_energy"), 0);
+  H5Gclose(g);
+  H5Fclose(f);
+}
+
+TEST(Checkpoint, Format3FilesStillLoad) {
+  MeshPtr mesh = cube();
+  const tofu_tool_def stick = tofu_tool_round_stick();
+  const std::string dir = work_dir("checkpoint_format3");
+  tofu_world_def def = tofu_world_def_paper();
+  def.material.damping_alpha = 0;  // the guard takes part (Checkpoint.ResumedRunWithTheGuardActiveIsBitIdentical)
+  WorldPtr a = world(mesh.get(), def);
+  ASSERT_EQ(tofu_world_set_tool(a.get(), &stick), TOFU_OK);
+  press_recording(a.get(), 0, 40, 0.2);
+  const std::string ck = dir + "/at40.h5";
+  ASSERT_EQ(tofu_world_save(a.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+  downgrade_to_format3(ck);
+  const std::vector<tofu_status> straight = press_recording(a.get(), 40, 160, 0.2);
+  WorldPtr b = world(mesh.get(), def);
+  ASSERT_EQ(tofu_world_set_tool(b.get(), &stick), TOFU_OK);
+  ASSERT_EQ(tofu_world_load(b.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+  const std::vector<tofu_status> resumed = press_recording(b.get(), 40, 160, 0.2);
+  EXPECT_EQ(resumed, straight);
+  EXPECT_NE(std::count(straight.begin(), straight.end(), TOFU_E_UNSTABLE), 0);  // the guard took part
+  expect_same_state(a.get(), b.get(), mesh.get());
+
+  tofu_world_def off = def;
+  off.guard = 0;
+  WorldPtr c = world(mesh.get(), off);
+  ASSERT_EQ(tofu_world_set_tool(c.get(), &stick), TOFU_OK);
+  EXPECT_EQ(tofu_world_load(c.get(), ck.c_str()), TOFU_E_STATE);
+  EXPECT_NE(std::string(tofu_last_error()).find("saved with guard = 1, this world has 0"), std::string::npos)
       << tofu_last_error();
 }
 

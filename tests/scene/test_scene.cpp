@@ -103,6 +103,24 @@ TEST(Scene, ThePaperModelByNameIsTable1) {
   EXPECT_DOUBLE_EQ(i.world.material.total_mass, 0.030);
 }
 
+// simulation.guard is the tick guard's own key (on by default), apart from
+// features.energy; a non-boolean is an error naming it.
+TEST(Scene, TheGuardIsItsOwnKey) {
+  tofu_scene_info i{};
+  ScenePtr on = parse(R"({"simulation": {"features": {"energy": false}}, "duration": 1})");
+  ASSERT_TRUE(on);
+  ASSERT_EQ(tofu_scene_get_info(on.get(), &i), TOFU_OK);
+  EXPECT_EQ(i.world.guard, 1u);
+  EXPECT_EQ(i.world.features & TOFU_FEATURE_ENERGY, 0u);
+  ScenePtr off = parse(R"({"simulation": {"guard": false}, "duration": 1})");
+  ASSERT_TRUE(off);
+  ASSERT_EQ(tofu_scene_get_info(off.get(), &i), TOFU_OK);
+  EXPECT_EQ(i.world.guard, 0u);
+  EXPECT_EQ(i.world.features, uint32_t(TOFU_FEATURE_ALL));
+  EXPECT_FALSE(parse(R"({"simulation": {"guard": 1}})", TOFU_E_PARSE));
+  EXPECT_NE(std::string(tofu_last_error()).find("simulation.guard"), std::string::npos) << tofu_last_error();
+}
+
 TEST(Scene, ErrorsNameTheKeyPath) {
   const BadCase cases[] = {
       {R"({"tool": {"radius": -1}})", "tool.radius: must be > 0"},

@@ -1,6 +1,7 @@
 // The tick guard: a tick that goes non-finite, flies apart, or gains far
 // more energy than the tool, the ground and gravity put in, is refused with
 // TOFU_E_UNSTABLE, and the world is exactly as it was before that tick.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -78,6 +79,87 @@ TEST(TickGuard, EnergyBlowUpIsRefusedAndRolledBack) {
   // Refused again from the same state: nothing changes, however often.
   EXPECT_EQ(tofu_world_step(w.get(), 1), TOFU_E_UNSTABLE);
   expect_same(state_of(w.get(), mesh.get()), before);
+}
+
+// The blow-up above, with TOFU_FEATURE_ENERGY off (the report holds no
+// energies): the guard's own setting keeps its energy test on, so the same
+// tick is refused by the same test and rolled back exactly; the report's
+// energies stay at zero.
+TEST(TickGuard, EnergyBlowUpIsRefusedWithTheEnergyFeatureOff) {
+  MeshPtr mesh = small_block();
+  tofu_world_def def = tofu_world_def_paper();
+  def.material.damping_alpha = 0.05;
+  def.features &= ~uint32_t(TOFU_FEATURE_GROUND);
+  def.gravity[1] = 0;
+  WorldPtr probe = make_world(mesh.get(), def);
+  double limit = 0;
+  ASSERT_EQ(tofu_world_stable_time_step(probe.get(), &limit), TOFU_OK);
+  def.time_step = 3 * limit;
+  tofu_world_def quiet = def;
+  quiet.features &= ~uint32_t(TOFU_FEATURE_ENERGY);
+  ASSERT_EQ(quiet.guard, 1u);  // on by default
+  WorldPtr on = make_world(mesh.get(), def), off = make_world(mesh.get(), quiet);
+  const size_t n3 = 3 * tofu_world_node_count(on.get());
+  std::vector<double> kick(n3);
+  for (size_t i = 0; i < n3; ++i) kick[i] = 1e-4 * std::sin(1.7 * double(i));
+  ASSERT_EQ(tofu_world_set_state(on.get(), nullptr, kick.data()), TOFU_OK);
+  ASSERT_EQ(tofu_world_set_state(off.get(), nullptr, kick.data()), TOFU_OK);
+  State before_on, before_off;
+  ASSERT_EQ(run_until_refused(on.get(), mesh.get(), &before_on, 2000), TOFU_E_UNSTABLE);
+  ASSERT_EQ(run_until_refused(off.get(), mesh.get(), &before_off, 2000), TOFU_E_UNSTABLE);
+  EXPECT_NE(std::strstr(tofu_last_error(), "energy grew"), nullptr) << tofu_last_error();
+  EXPECT_EQ(before_off.report.tick, before_on.report.tick);  // the same tick refused
+  EXPECT_EQ(before_off.x, before_on.x);                      // from the same state
+  expect_same(state_of(off.get(), mesh.get()), before_off);
+  EXPECT_EQ(report_of(off.get()).kinetic_energy, 0.0);
+  EXPECT_EQ(report_of(off.get()).potential_energy, 0.0);
+}
+
+// With tofu_world_def.guard 0 nothing is tested or rolled back: the run
+// above, unguarded, follows the guarded one bit for bit up to the tick the
+// guard refuses, then goes through it (TOFU_OK) although its energy grows
+// with nothing putting any in (no tool, ground or gravity), and on through
+// 2000 ticks.
+TEST(TickGuard, GuardOffLetsTheBlowUpRun) {
+  MeshPtr mesh = small_block();
+  tofu_world_def def = tofu_world_def_paper();
+  def.material.damping_alpha = 0.05;
+  def.features &= ~uint32_t(TOFU_FEATURE_GROUND);
+  def.gravity[1] = 0;
+  WorldPtr probe = make_world(mesh.get(), def);
+  double limit = 0;
+  ASSERT_EQ(tofu_world_stable_time_step(probe.get(), &limit), TOFU_OK);
+  def.time_step = 3 * limit;
+  tofu_world_def unguarded = def;
+  unguarded.guard = 0;
+  WorldPtr on = make_world(mesh.get(), def), off = make_world(mesh.get(), unguarded);
+  const size_t n3 = 3 * tofu_world_node_count(on.get());
+  std::vector<double> kick(n3);
+  for (size_t i = 0; i < n3; ++i) kick[i] = 1e-4 * std::sin(1.7 * double(i));
+  ASSERT_EQ(tofu_world_set_state(on.get(), nullptr, kick.data()), TOFU_OK);
+  ASSERT_EQ(tofu_world_set_state(off.get(), nullptr, kick.data()), TOFU_OK);
+  State refused_at;
+  ASSERT_EQ(run_until_refused(on.get(), mesh.get(), &refused_at, 2000), TOFU_E_UNSTABLE);
+  const uint64_t refused_tick = refused_at.report.tick;
+  for (uint64_t t = 0; t < refused_tick; ++t) ASSERT_EQ(tofu_world_step(off.get(), 1), TOFU_OK);
+  expect_same(state_of(off.get(), mesh.get()), refused_at);
+  const tofu_step_report before = report_of(off.get());
+  ASSERT_EQ(tofu_world_step(off.get(), 1), TOFU_OK) << tofu_last_error();
+  const tofu_step_report after = report_of(off.get());
+  EXPECT_GT(after.kinetic_energy + after.potential_energy, before.kinetic_energy + before.potential_energy);
+  for (uint64_t t = refused_tick + 1; t < 2000; ++t)
+    ASSERT_EQ(tofu_world_step(off.get(), 1), TOFU_OK) << "tick " << t << ": " << tofu_last_error();
+  EXPECT_EQ(report_of(off.get()).tick, 2000u);
+}
+
+TEST(TickGuard, GuardOtherThanZeroOrOneIsRefused) {
+  MeshPtr mesh = small_block();
+  tofu_world_def def = tofu_world_def_paper();
+  def.guard = 2;
+  tofu_world* w = nullptr;
+  EXPECT_EQ(tofu_world_create(mesh.get(), &def, &w), TOFU_E_INVALID_ARGUMENT);
+  EXPECT_EQ(w, nullptr);
+  EXPECT_NE(std::strstr(tofu_last_error(), "guard must be 1"), nullptr) << tofu_last_error();
 }
 
 TEST(TickGuard, NonFiniteTickIsRefusedAndRolledBack) {
