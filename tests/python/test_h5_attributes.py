@@ -43,7 +43,7 @@ def test_recording_and_checkpoint_name_the_def_alike(mesh, tmp_path, model):
     with libtofu.Recording(tmp_path / "rec.h5", world, rate=0) as rec:
         rec.add_frame()
     with h5py.File(tmp_path / "ck.h5", "r") as ck, h5py.File(tmp_path / "rec.h5", "r") as rec:
-        assert ck.attrs["format_version"] == 3 and rec.attrs["format_version"] == 2
+        assert ck.attrs["format_version"] == 4 and rec.attrs["format_version"] == 2
         a, b = def_attributes(ck), def_attributes(rec)
         assert sorted(a) == sorted(b), set(a) ^ set(b)
         for name in a:

@@ -104,7 +104,7 @@ def test_short_cube_press_cuts_springs():
 def test_the_guard_is_its_own_setting_not_the_energy_feature():
     # The network at three times its stable tau, kicked: it blows up. With the
     # energy feature off the guard (on by default) still refuses that tick
-    # and rolls it back; with guard=False every tick runs on through it.
+    # and rolls it back; with guard=False the same run goes through it.
     mesh = libtofu.Mesh.box(size=(0.012, 0.012, 0.012), spacing=0.004)
     quiet = libtofu.Feature.ALL & ~libtofu.Feature.GROUND & ~libtofu.Feature.ENERGY
 
@@ -123,13 +123,13 @@ def test_the_guard_is_its_own_setting_not_the_energy_feature():
             guarded.step()
     assert np.array_equal(guarded.positions, before)  # rolled back
     assert guarded.report.kinetic_energy == 0.0  # the report holds no energies
+    refused = guarded.report.tick
 
     unguarded = world(time_step=tau, guard=False)
     assert unguarded.guard is False
     unguarded.set_state(velocities=kick)
+    unguarded.step(refused)
+    assert np.array_equal(unguarded.positions, guarded.positions)  # the same run up to there
     with np.errstate(all="ignore"):
-        for _ in range(2000):
-            unguarded.step()
-            if not np.all(np.abs(unguarded.positions) < 1.0):
-                break
-        assert not np.all(np.abs(unguarded.positions) < 1.0)  # blown up, never refused
+        unguarded.step(2000 - refused)  # through the refused tick and on, never raising
+    assert unguarded.report.tick == 2000

@@ -230,7 +230,8 @@ void bind_scene(py::module_& m) {
                            "integrator"_a = int(w.integrator), "gravity"_a = tuple_of(w.gravity),
                            "ground_height"_a = w.ground_height, "force_filter_window"_a = w.force_filter_window,
                            "features"_a = w.features, "solver_iterations"_a = w.solver_iterations,
-                           "solver_tolerance"_a = w.solver_tolerance, "threads"_a = w.threads);
+                           "solver_tolerance"_a = w.solver_tolerance, "threads"_a = w.threads,
+                           "guard"_a = w.guard != 0);
             const tofu_mesh_def& me = i.mesh;
             py::dict mesh("shape"_a = int(me.shape), "size"_a = tuple_of(me.size), "radius"_a = me.radius,
                           "height"_a = me.height, "origin"_a = tuple_of(me.origin),

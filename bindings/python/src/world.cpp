@@ -394,7 +394,7 @@ void bind_world(py::module_& m) {
       .def(py::init([](py::object mesh, py::object model, py::object time_step, py::object substeps,
                        py::object material, py::object integrator, py::object gravity, py::object ground_height,
                        py::object force_filter_window, py::object features, py::object solver_iterations,
-                       py::object solver_tolerance, py::object threads) {
+                       py::object solver_tolerance, py::object threads, py::object guard) {
              as<Mesh>(mesh, "mesh", "a Mesh (Mesh.box(), Mesh.from_file(), ...)");
              int mdl = model_arg(model);
              const tofu_material* mat = nullptr;
@@ -429,12 +429,14 @@ void bind_world(py::module_& m) {
              if (!solver_iterations.is_none()) d.solver_iterations = count32(solver_iterations, "solver_iterations");
              if (!solver_tolerance.is_none()) d.solver_tolerance = real(solver_tolerance, "solver_tolerance");
              if (!threads.is_none()) d.threads = count32(threads, "threads");
+             if (!guard.is_none()) d.guard = flag(guard, "guard") ? 1 : 0;
              return create_world(mesh, d);
            }),
            "mesh"_a, py::kw_only(), "model"_a = py::none(), "time_step"_a = py::none(), "substeps"_a = py::none(),
            "material"_a = py::none(), "integrator"_a = py::none(), "gravity"_a = py::none(),
            "ground_height"_a = py::none(), "force_filter_window"_a = py::none(), "features"_a = py::none(),
            "solver_iterations"_a = py::none(), "solver_tolerance"_a = py::none(), "threads"_a = py::none(),
+           "guard"_a = py::none(),
            "A world on `mesh` (which it keeps alive). model is 'paper' (the paper's spring\n"
            "network exactly, tofu_world_def_paper()) or 'solid' (tofu_world_def_default());\n"
            "None: the material's model, else the library's default. Every other keyword\n"
@@ -443,7 +445,8 @@ void bind_world(py::module_& m) {
            "Material of that model, integrator an Integrator (or its name), gravity m/s^2,\n"
            "features a Feature set; solver_iterations / solver_tolerance tune XPBD and\n"
            "implicit Euler (0: their defaults); threads: threads the tick runs on (same\n"
-           "results).")
+           "results); guard: the tick guard (True, the default: a tick that goes\n"
+           "non-finite, flies apart or gains energy is rolled back, libtofu.Unstable).")
       .def_property_readonly("mesh", [](const World& w) { return w.mesh; }, "The Mesh of this world.")
       .def_property(
           "tool", [](const World& w) { return w.tool; },
@@ -644,6 +647,8 @@ void bind_world(py::module_& m) {
           "triangle_tets (t,), outer_triangle_count, fracture_triangle_count.\n"
           "Needs Feature.RENDER_GEOMETRY.")
       .def_property_readonly("substeps", [](World& w) { return get_def(w).substeps; })
+      .def_property_readonly("guard", [](World& w) { return get_def(w).guard != 0; },
+                             "Whether the tick guard runs (World(guard=...)).")
       .def_property(
           "material", [](World& w) { return get_def(w).material; },
           [](World&, py::handle) {

@@ -367,6 +367,7 @@ class World:
         solver_iterations: Optional[int] = None,
         solver_tolerance: Optional[float] = None,
         threads: Optional[int] = None,
+        guard: Optional[bool] = None,
     ) -> None:
         """model 'paper' or 'solid' (None: the material's, else the library's default);
         every keyword left None is that model's default."""
@@ -431,6 +432,9 @@ class World:
         """Copies of the visible surface: vertices, triangles, triangle_flags, triangle_tets, counts."""
     @property
     def substeps(self) -> int: ...
+    @property
+    def guard(self) -> bool:
+        """Whether the tick guard runs (World(guard=...))."""
     @property
     def material(self) -> Material:
         """The (frozen) Material the world was made with; setting it raises FrozenError."""
