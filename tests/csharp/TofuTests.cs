@@ -38,6 +38,13 @@ public static class TofuTests
     public static int Main()
     {
         Expect(TofuNative.tofu_version() == (uint)TofuNative.TOFU_VERSION, "version");
+        // The def's newest field: the tick guard, on by default, settable.
+        Expect(World.PaperDef().guard == 1 && World.DefaultDef().guard == 1, "the guard is on by default");
+        ExpectThrows(tofu_status.TOFU_E_INVALID_ARGUMENT, "guard must be", () => {
+            tofu_world_def d = World.PaperDef();
+            d.guard = 2;
+            using (var m = Mesh.Box()) using (var w = new World(m, d)) { }
+        }, "guard 2");
 
         // Errors.
         ExpectThrows(tofu_status.TOFU_E_INVALID_ARGUMENT, "spacing", () => Mesh.Box(0.03, 0.03, 0.03, -1), "bad spacing");

@@ -494,6 +494,31 @@ TEST(Checkpoint, Format2FilesStillLoad) {
       << tofu_last_error();
 }
 
+// The guard taking part with TOFU_FEATURE_ENERGY off: the report holds no
+// energies, so the guard's own (saved in /guard since format 4) are what a
+// resumed run needs to refuse the ticks the straight one refuses.
+TEST(Checkpoint, ResumedRunWithTheGuardActiveAndTheEnergyOffIsBitIdentical) {
+  MeshPtr mesh = cube();
+  const tofu_tool_def stick = tofu_tool_round_stick();
+  const std::string dir = work_dir("checkpoint_guard_energy_off");
+  tofu_world_def def = tofu_world_def_paper();
+  def.material.damping_alpha = 0;
+  def.features &= ~uint32_t(TOFU_FEATURE_ENERGY);
+  WorldPtr a = world(mesh.get(), def);
+  ASSERT_EQ(tofu_world_set_tool(a.get(), &stick), TOFU_OK);
+  press_recording(a.get(), 0, 40, 0.2);
+  const std::string ck = dir + "/at40.h5";
+  ASSERT_EQ(tofu_world_save(a.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+  const std::vector<tofu_status> straight = press_recording(a.get(), 40, 160, 0.2);
+  WorldPtr b = world(mesh.get(), def);
+  ASSERT_EQ(tofu_world_set_tool(b.get(), &stick), TOFU_OK);
+  ASSERT_EQ(tofu_world_load(b.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+  const std::vector<tofu_status> resumed = press_recording(b.get(), 40, 160, 0.2);
+  EXPECT_NE(std::count(straight.begin(), straight.end(), TOFU_E_UNSTABLE), 0);  // the guard took part
+  EXPECT_EQ(resumed, straight);
+  expect_same_state(a.get(), b.get(), mesh.get());
+}
+
 // Implicit Euler's warm start (its last dv) is state: a resumed run's
 // conjugate gradient starts from the straight run's guess and ends in the
 // same bits. With the energy feature off too, where the guard's energies

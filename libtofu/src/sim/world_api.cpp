@@ -356,13 +356,6 @@ extern "C" const double* tofu_world_masses(const tofu_world* w) { return w ? w->
 extern "C" const double* tofu_world_damping(const tofu_world* w) { return w ? w->damping.data() : nullptr; }
 extern "C" const uint8_t* tofu_world_spring_alive(const tofu_world* w) { return w ? w->spring_alive.data() : nullptr; }
 
-namespace {
-template <class T, class A>
-size_t bytes_of(const std::vector<T, A>& v) {
-  return v.capacity() * sizeof(T);
-}
-}  // namespace
-
 // The arrays of the state (and the guard's copy of them), of what the world
 // derives from it and of what it made at creation, as sim/world_state.h
 // lists them; the integrators' and the solid model's own.
