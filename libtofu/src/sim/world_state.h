@@ -107,6 +107,7 @@ struct WorldState {
   TOFU_WORLD_STATE(TOFU_STATE_MEMBER)
 #undef TOFU_STATE_MEMBER
 };
+#undef TOFU_STATE_TYPE
 
 // Bytes a member holds outside sizeof(tofu_world) (its heap arrays).
 template <class T>
