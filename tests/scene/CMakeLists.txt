@@ -2,7 +2,7 @@
 # Each test asks the library whether its part is built (TOFU_E_UNSUPPORTED)
 # and checks the stub's sentence when it is not.
 add_executable(tofu_scene_tests test_abi_growth.cpp test_hdf5_isolation.cpp test_io.cpp test_recording_damage.cpp
-  test_render.cpp test_scene.cpp)
+  test_render.cpp test_scene.cpp test_scene_loop.cpp)
 target_link_libraries(tofu_scene_tests PRIVATE tofu::tofu GTest::gtest_main tofu_warnings)
 target_compile_definitions(tofu_scene_tests PRIVATE
   TOFU_TEST_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes"

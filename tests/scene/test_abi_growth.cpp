@@ -131,6 +131,14 @@ TEST(AbiGrowth, ASmallerDefGetsTheDefaultsPastItsSize) {
     EXPECT_EQ(tofu_scene_run(s, &run, &sum), TOFU_OK) << tofu_last_error();
     EXPECT_EQ(sum.ticks, 3u);  // not cancelled: the default cancel is NULL
     EXPECT_EQ(sum.cancelled, 0);
+    // on_tick, world, ticks and no_outputs past the size: none, the run's own world, the scene's ticks.
+    const tofu_scene_run_def older = smaller_def<tofu_scene_run_def>(
+        tofu_scene_run_def_default(), offsetof(tofu_scene_run_def, on_tick), [](tofu_scene_run_def& d) {
+          d.on_tick = [](void*, tofu_world*, const tofu_step_report*) { return TOFU_E_INTERNAL; };
+          d.ticks = 1;
+        });
+    EXPECT_EQ(tofu_scene_run(s, &older, &sum), TOFU_OK) << tofu_last_error();
+    EXPECT_EQ(sum.ticks, 3u);
     tofu_scene_destroy(s);
   }
 }

@@ -87,15 +87,32 @@ TOFU_API tofu_status tofu_scene_get_info(const tofu_scene* scene, tofu_scene_inf
 TOFU_API tofu_status tofu_scene_tool_pose(const tofu_scene* scene, double t, double position[3],
                                           double orientation[4]);
 
+/* The world a scene describes, for a host that drives it itself (or hands
+   it back to tofu_scene_run through tofu_scene_run_def.world):
+   tofu_scene_build_mesh builds the scene's object (a primitive or
+   object.file); tofu_scene_create_world makes the scene's world on `mesh`
+   (this scene's mesh, or one built from the same object section, shared by
+   many worlds), sets its tool and places the tool where tofu_scene_run
+   starts it: the scripted motion's pose at t = 0, else tool.position and
+   tool.orientation. The caller destroys the world before the mesh. */
+TOFU_API tofu_status tofu_scene_build_mesh(const tofu_scene* scene, tofu_mesh** out);
+TOFU_API tofu_status tofu_scene_create_world(const tofu_scene* scene, const tofu_mesh* mesh, tofu_world** out);
+
 /* Called about every progress_interval seconds of wall time, and at the end. */
 typedef void (*tofu_scene_progress_fn)(void* user, uint64_t tick, uint64_t total_ticks,
                                        double sim_time, double ticks_per_second);
+/* Called after every tick of the run, on the run's thread, with the world
+   (after its tick; the callback may read it, not step it) and that tick's
+   report. TOFU_OK goes on; any other status stops the run after this tick:
+   its outputs are closed and written as at its end, and tofu_scene_run
+   returns that status ("stopped by on_tick at tick K"). */
+typedef tofu_status (*tofu_scene_tick_fn)(void* user, tofu_world* world, const tofu_step_report* report);
 
 typedef struct tofu_scene_run_def {
   uint32_t struct_size;
   const char* output_directory; /* NULL: the scene's outputs.directory     */
   tofu_scene_progress_fn progress; /* NULL: none                            */
-  void* user;
+  void* user;                   /* passed to progress and on_tick          */
   double progress_interval;     /* s of wall time (0.1)                    */
   int skip_unsupported_outputs; /* 1: a recording, picture or checkpoint
                                    output whose part is not built is skipped
@@ -107,6 +124,19 @@ typedef struct tofu_scene_run_def {
                                    summary written, summary.cancelled = 1) and
                                    returns TOFU_OK. A signal handler may set it
                                    (a volatile sig_atomic_t is an int here). */
+  tofu_scene_tick_fn on_tick;   /* NULL: none                              */
+  tofu_world* world;            /* NULL: the run builds the scene's world
+                                   (and destroys it at the end). Else the run
+                                   ticks this one, the caller's (from
+                                   tofu_scene_create_world), from where it is:
+                                   the scripted pose of tick k is the pose at
+                                   the world's own time, and the world is left
+                                   as the last tick made it. */
+  uint64_t ticks;               /* 0: the scene's (duration / time_step); else
+                                   this many ticks                          */
+  int no_outputs;               /* 1: none of the scene's outputs is written
+                                   (what a sweep point or a host's own record
+                                   wants); the summary is still filled (0) */
 } tofu_scene_run_def;
 
 TOFU_API tofu_scene_run_def tofu_scene_run_def_default(void);
@@ -114,7 +144,7 @@ TOFU_API tofu_scene_run_def tofu_scene_run_def_default(void);
 typedef struct tofu_scene_summary {
   uint32_t struct_size;
   size_t node_count, surface_node_count, spring_count, tet_count;
-  uint64_t ticks;              /* done                                    */
+  uint64_t ticks;              /* done by this run                        */
   double sim_time;             /* s                                       */
   double wall_seconds;         /* the tick loop only                      */
   double ticks_per_second;

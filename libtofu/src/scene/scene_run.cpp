@@ -1,5 +1,7 @@
 // Running a scene: build only what it names (mesh, world, tool, device,
-// recording, renderer), tick from start to end, write the outputs.
+// recording, renderer), tick from start to end, write the outputs. The one
+// tick loop of scenes: tofu-run, Python's Scene.run and Scene.drive, and the
+// sweeps all run it (a host keeps its own record through on_tick).
 #include <algorithm>
 #include <chrono>
 #include <cerrno>
@@ -51,6 +53,30 @@ tofu_status context(tofu_status s, const char* what) {
   return fail(s, "%s: %s", what, why.c_str());
 }
 
+// The scene's world on `mesh` with the scene's tool set (not yet placed).
+tofu_status new_world(const tofu_scene& s, const tofu_mesh* mesh, std::unique_ptr<tofu_world, WorldFree>& out) {
+  tofu_world* w = nullptr;
+  tofu_status st = tofu_world_create(mesh, &s.world, &w);
+  if (st != TOFU_OK) return context(st, "simulation");
+  out.reset(w);
+  if (s.has_tool && (st = tofu_world_set_tool(w, &s.tool)) != TOFU_OK) return context(st, "tool");
+  return TOFU_OK;
+}
+
+// Where a run starts the tool: the scripted pose at t = 0, else tool.position.
+tofu_status place_tool(const tofu_scene& s, tofu_world* w) {
+  if (!s.has_tool) return TOFU_OK;
+  double p[3], q[4];
+  pose_at(s, 0.0, p, q);
+  return context(tofu_world_set_tool_pose(w, p, q), "tool pose");
+}
+
+tofu_status build_mesh(const tofu_scene& s, tofu_mesh** out) {
+  const tofu_status st = s.mesh_file.empty() ? tofu_mesh_build(&s.mesh, out)
+                                             : tofu_mesh_build_from_file(s.mesh_file.c_str(), &s.mesh, out);
+  return context(st, "object");
+}
+
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -82,26 +108,28 @@ class Run {
   }
 
   tofu_status build() {
-    tofu_mesh* m = nullptr;
-    tofu_status st = s_.mesh_file.empty() ? tofu_mesh_build(&s_.mesh, &m)
-                                          : tofu_mesh_build_from_file(s_.mesh_file.c_str(), &s_.mesh, &m);
-    if (st != TOFU_OK) return context(st, "object");
-    mesh_.reset(m);
+    tofu_status st;
+    if (def_.world) {  // the caller's world, from where it is
+      world_ = def_.world;
+    } else {
+      tofu_mesh* m = nullptr;
+      if ((st = build_mesh(s_, &m)) != TOFU_OK) return st;
+      mesh_.reset(m);
+      if ((st = new_world(s_, mesh_.get(), owned_world_)) != TOFU_OK) return st;
+      world_ = owned_world_.get();
+    }
     tofu_mesh_info info{};
     info.struct_size = sizeof info;
-    tofu_mesh_get_info(mesh_.get(), &info);
+    tofu_mesh_get_info(tofu_world_mesh(world_), &info);
     sum_.node_count = info.node_count;
     sum_.surface_node_count = info.surface_node_count;
     sum_.spring_count = info.spring_count;
     sum_.tet_count = info.tet_count;
 
-    tofu_world* w = nullptr;
-    if ((st = tofu_world_create(mesh_.get(), &s_.world, &w)) != TOFU_OK) return context(st, "simulation");
-    world_.reset(w);
     if (s_.has_tool) {
-      if ((st = tofu_world_set_tool(world_.get(), &s_.tool)) != TOFU_OK) return context(st, "tool");
       double p[3], q[4];
       pose_at(s_, 0.0, p, q);
+      bool place = !def_.world;
       if (s_.motion == TOFU_SCENE_MOTION_DEVICE) {
         tofu_device* d = nullptr;
         if ((st = tofu_device_open(s_.device_plugin.c_str(), s_.device_config.c_str(), &d)) != TOFU_OK)
@@ -115,13 +143,14 @@ class Run {
         // Until the device gives a good pose the tool stays at the scene's
         // tool.position, as the runner leaves it (docs/devices.md).
         if (st == TOFU_OK) {
-          have_device_pose_ = true;
+          have_device_pose_ = place = true;
           std::memcpy(p, ds.position, sizeof p);
           std::memcpy(q, ds.orientation, sizeof q);
         }
       }
-      if ((st = tofu_world_set_tool_pose(world_.get(), p, q)) != TOFU_OK) return context(st, "tool pose");
+      if (place && (st = tofu_world_set_tool_pose(world_, p, q)) != TOFU_OK) return context(st, "tool pose");
     }
+    if (def_.no_outputs) return TOFU_OK;
     if (s_.force_csv.on) {
       const std::string f = out_path(s_.force_csv.file);
       if ((st = make_parent(f)) != TOFU_OK) return context(st, "outputs.force_csv");
@@ -140,7 +169,7 @@ class Run {
       rd.flush_every = s_.recording.flush_every;
       rd.write_xdmf = s_.recording.xdmf;
       tofu_recording* r = nullptr;
-      st = tofu_recording_create(f.c_str(), world_.get(), &rd, &r);
+      st = tofu_recording_create(f.c_str(), world_, &rd, &r);
       if (st == TOFU_E_UNSUPPORTED && def_.skip_unsupported_outputs) sum_.recording_skipped = 1;
       else if (st != TOFU_OK) return context(st, "outputs.recording");
       recording_.reset(r);
@@ -198,7 +227,7 @@ class Run {
     if (!due || t <= last_movie_time_) return TOFU_OK;
     last_movie_time_ = t;
     const uint8_t* rgba = nullptr;
-    tofu_status st = tofu_renderer_draw(movie_renderer_.get(), world_.get(), s_.has_tool ? &s_.tool : nullptr, &rgba);
+    tofu_status st = tofu_renderer_draw(movie_renderer_.get(), world_, s_.has_tool ? &s_.tool : nullptr, &rgba);
     if (st != TOFU_OK) return context(st, "outputs.movie");
     if ((st = movie_->add(rgba)) != TOFU_OK) return context(st, "outputs.movie");
     sum_.movie_frames = movie_->frames();
@@ -207,7 +236,7 @@ class Run {
 
   tofu_status picture(double t) {
     const uint8_t* rgba = nullptr;
-    tofu_status st = tofu_renderer_draw(renderer_.get(), world_.get(), s_.has_tool ? &s_.tool : nullptr, &rgba);
+    tofu_status st = tofu_renderer_draw(renderer_.get(), world_, s_.has_tool ? &s_.tool : nullptr, &rgba);
     if (st != TOFU_OK) return context(st, "outputs.pictures");
     char name[32];
     std::snprintf(name, sizeof name, "_%04llu.png", (unsigned long long)sum_.pictures_written);
@@ -243,7 +272,7 @@ class Run {
 
   void csv_row(const tofu_step_report& r) {
     double p[3] = {0, 0, 0};
-    if (s_.has_tool) tofu_world_get_tool_pose(world_.get(), p, nullptr);
+    if (s_.has_tool) tofu_world_get_tool_pose(world_, p, nullptr);
     char head[64];
     std::snprintf(head, sizeof head, "%.6f,%llu,", r.time, (unsigned long long)r.tick);
     std::string line = head;
@@ -257,27 +286,44 @@ class Run {
     ++sum_.csv_rows;
   }
 
+  // After the tick that stopped a run early: its last frame recorded, its
+  // CSV row written, as at the end.
+  tofu_status close_early(uint64_t k, uint64_t ticks, const tofu_step_report& r, double t0) {
+    tofu_status st;
+    if (recording_ && (st = tofu_recording_add_frame(recording_.get(), world_, 1, nullptr)) != TOFU_OK)
+      return context(st, "outputs.recording");
+    if (csv_ && k % s_.force_csv.every != 0) csv_row(r);
+    if (def_.progress) def_.progress(def_.user, k, ticks, r.time, double(k) / std::max(now() - t0, 1e-9));
+    return TOFU_OK;
+  }
+
   tofu_status loop() {
-    const double tau = s_.world.time_step;
-    const uint64_t ticks = uint64_t(std::llround(s_.duration / tau));
+    tofu_world_def wd{};
+    wd.struct_size = sizeof wd;
+    tofu_world_get_def(world_, &wd);
+    const double tau = wd.time_step;  // the world's: a caller's world may be a checkpoint's
+    const uint64_t ticks = def_.ticks ? def_.ticks : uint64_t(std::llround(s_.duration / tau));
     tofu_status st;
     tofu_step_report r{};
-    tofu_world_get_report(world_.get(), &r);
-    if (recording_ && (st = tofu_recording_add_frame(recording_.get(), world_.get(), 1, nullptr)) != TOFU_OK)
+    r.struct_size = sizeof r;
+    tofu_world_get_report(world_, &r);
+    const uint64_t tick0 = r.tick;  // 0 for the run's own world
+    tofu_status stopped = TOFU_OK;  // what on_tick returned to stop the run
+    if (recording_ && (st = tofu_recording_add_frame(recording_.get(), world_, 1, nullptr)) != TOFU_OK)
       return context(st, "outputs.recording");
     if (renderer_ && (st = due_pictures(0.0, false)) != TOFU_OK) return st;
     if ((st = due_movie_frame(0.0, false)) != TOFU_OK) return st;
     if (csv_) csv_row(r);
-    bool checkpoint_done = !s_.checkpoint.on;
+    bool checkpoint_done = !s_.checkpoint.on || def_.no_outputs;
     double peak_norm = -1;
     const double t0 = now();
     double last_progress = t0;
     for (uint64_t k = 1; k <= ticks; ++k) {
-      const double t = double(k) * tau;
+      const double t = double(tick0 + k) * tau;
       if (s_.motion == TOFU_SCENE_MOTION_WAYPOINTS) {
         double p[3], q[4];
         pose_at(s_, t, p, q);
-        if ((st = tofu_world_set_tool_pose(world_.get(), p, q)) != TOFU_OK) return context(st, "motion");
+        if ((st = tofu_world_set_tool_pose(world_, p, q)) != TOFU_OK) return context(st, "motion");
       } else if (s_.motion == TOFU_SCENE_MOTION_DEVICE) {
         tofu_device_state ds{};
         ds.struct_size = sizeof ds;
@@ -286,15 +332,15 @@ class Run {
         if (st == TOFU_OK) have_device_pose_ = true;
         // A rejected read returns the last good pose; before the first one
         // there is none, and the tool is left where it is.
-        if (have_device_pose_ && (st = tofu_world_set_tool_pose(world_.get(), ds.position, ds.orientation)) != TOFU_OK)
+        if (have_device_pose_ && (st = tofu_world_set_tool_pose(world_, ds.position, ds.orientation)) != TOFU_OK)
           return context(st, "motion: device pose");
       }
-      if ((st = tofu_world_step(world_.get(), 1)) != TOFU_OK) {
+      if ((st = tofu_world_step(world_, 1)) != TOFU_OK) {
         const std::string why = tofu_last_error();
         return fail(st, "at t = %.3f s: %s", t, why.c_str());
       }
-      tofu_world_get_report(world_.get(), &r);
-      sum_.ticks = r.tick;
+      tofu_world_get_report(world_, &r);
+      sum_.ticks = k;
       sum_.sim_time = r.time;
       if (r.springs_cut_last_tick) {
         if (sum_.springs_cut == 0) sum_.first_cut_time = r.time;
@@ -312,25 +358,27 @@ class Run {
         tofu_device_write_force(device_.get(), out);  // safety is the host's; errors are counted there
       }
       if (csv_ && (k % s_.force_csv.every == 0 || k == ticks)) csv_row(r);
-      if (recording_ && (st = tofu_recording_add_frame(recording_.get(), world_.get(), k == ticks, nullptr)) != TOFU_OK)
+      if (recording_ && (st = tofu_recording_add_frame(recording_.get(), world_, k == ticks, nullptr)) != TOFU_OK)
         return context(st, "outputs.recording");
       if (renderer_ && (st = due_pictures(r.time, k == ticks)) != TOFU_OK) return st;
       if ((st = due_movie_frame(r.time, k == ticks)) != TOFU_OK) return st;
       if (!checkpoint_done && (s_.checkpoint.time >= 0 ? r.time + 1e-9 >= s_.checkpoint.time : k == ticks)) {
         checkpoint_done = true;
         const std::string cf = out_path(s_.checkpoint.file);
-        if ((st = make_parent(cf)) == TOFU_OK) st = tofu_world_save(world_.get(), cf.c_str());
+        if ((st = make_parent(cf)) == TOFU_OK) st = tofu_world_save(world_, cf.c_str());
         if (st == TOFU_E_UNSUPPORTED && def_.skip_unsupported_outputs) sum_.checkpoint_skipped = 1;
         else if (st != TOFU_OK) return context(st, "outputs.checkpoint");
       }
+      // Stopped early (by on_tick or the cancel flag): the last tick is
+      // recorded, then everything is closed and written as at the end.
+      if (def_.on_tick && (stopped = def_.on_tick(def_.user, world_, &r)) != TOFU_OK) {
+        stopped_at_ = k;
+        if (k < ticks && (st = close_early(k, ticks, r, t0)) != TOFU_OK) return st;
+        break;
+      }
       if (def_.cancel && *def_.cancel && k < ticks) {
-        // Stopped early: the last tick is recorded, then everything is
-        // closed and written as at the end.
         sum_.cancelled = 1;
-        if (recording_ && (st = tofu_recording_add_frame(recording_.get(), world_.get(), 1, nullptr)) != TOFU_OK)
-          return context(st, "outputs.recording");
-        if (csv_ && k % s_.force_csv.every != 0) csv_row(r);
-        if (def_.progress) def_.progress(def_.user, k, ticks, r.time, double(k) / std::max(now() - t0, 1e-9));
+        if ((st = close_early(k, ticks, r, t0)) != TOFU_OK) return st;
         break;
       }
       if (def_.progress && (k % 64 == 0 || k == ticks)) {
@@ -344,7 +392,7 @@ class Run {
     sum_.wall_seconds = now() - t0;
     sum_.ticks_per_second = sum_.wall_seconds > 0 ? double(sum_.ticks) / sum_.wall_seconds : 0;
     std::memcpy(sum_.final_force, r.tool_force_filtered, sizeof sum_.final_force);
-    tofu_world_fragment_count(world_.get(), &sum_.fragments);
+    tofu_world_fragment_count(world_, &sum_.fragments);
     if (recording_) {
       sum_.frames_recorded = tofu_recording_frame_count(recording_.get());
       st = tofu_recording_close(recording_.release());
@@ -366,7 +414,10 @@ class Run {
         return fail(TOFU_E_IO, "outputs.force_csv: cannot write %s: %s", out_path(s_.force_csv.file).c_str(),
                     std::strerror(flushed != 0 ? flush_errno : errno ? errno : EIO));
     }
-    if (!s_.summary_file.empty()) return write_summary();
+    if (!s_.summary_file.empty() && !def_.no_outputs && (st = write_summary()) != TOFU_OK) return st;
+    if (stopped != TOFU_OK)
+      return fail(stopped, "stopped by on_tick at tick %llu (t = %.3f s) with %s", (unsigned long long)stopped_at_,
+                  r.time, tofu_status_string(stopped));
     return TOFU_OK;
   }
 
@@ -417,7 +468,9 @@ class Run {
   const tofu_scene_run_def& def_;
   tofu_scene_summary& sum_;
   std::unique_ptr<tofu_mesh, MeshFree> mesh_;
-  std::unique_ptr<tofu_world, WorldFree> world_;  // destroyed before the mesh
+  std::unique_ptr<tofu_world, WorldFree> owned_world_;  // destroyed before the mesh
+  tofu_world* world_ = nullptr;  // owned_world_, or the caller's run_def.world
+  uint64_t stopped_at_ = 0;
   std::unique_ptr<tofu_device, DeviceFree> device_;
   std::unique_ptr<tofu_recording, RecordingFree> recording_;
   std::unique_ptr<tofu_renderer, RendererFree> renderer_;
@@ -440,6 +493,31 @@ extern "C" tofu_scene_run_def tofu_scene_run_def_default(void) {
   d.struct_size = sizeof d;
   d.progress_interval = 0.1;
   return d;
+}
+
+extern "C" tofu_status tofu_scene_build_mesh(const tofu_scene* scene, tofu_mesh** out) {
+  using tofu::fail;
+  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  *out = nullptr;
+  if (!scene) return fail(TOFU_E_INVALID_ARGUMENT, "scene is NULL");
+  TOFU_GUARD_BEGIN
+  return tofu::scene::build_mesh(*scene, out);
+  TOFU_GUARD_END
+}
+
+extern "C" tofu_status tofu_scene_create_world(const tofu_scene* scene, const tofu_mesh* mesh, tofu_world** out) {
+  using tofu::fail;
+  if (!out) return fail(TOFU_E_INVALID_ARGUMENT, "out is NULL");
+  *out = nullptr;
+  if (!scene) return fail(TOFU_E_INVALID_ARGUMENT, "scene is NULL");
+  if (!mesh) return fail(TOFU_E_INVALID_ARGUMENT, "mesh is NULL: build it with tofu_scene_build_mesh");
+  TOFU_GUARD_BEGIN
+  std::unique_ptr<tofu_world, tofu::scene::WorldFree> w;
+  if (tofu_status st = tofu::scene::new_world(*scene, mesh, w); st != TOFU_OK) return st;
+  if (tofu_status st = tofu::scene::place_tool(*scene, w.get()); st != TOFU_OK) return st;
+  *out = w.release();
+  return TOFU_OK;
+  TOFU_GUARD_END
 }
 
 extern "C" tofu_status tofu_scene_run(const tofu_scene* scene, const tofu_scene_run_def* def,

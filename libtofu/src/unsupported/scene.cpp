@@ -39,3 +39,11 @@ extern "C" tofu_scene_run_def tofu_scene_run_def_default(void) {
 extern "C" tofu_status tofu_scene_run(const tofu_scene*, const tofu_scene_run_def*, tofu_scene_summary*) {
   return unsupported();
 }
+extern "C" tofu_status tofu_scene_build_mesh(const tofu_scene*, tofu_mesh** out) {
+  if (out) *out = nullptr;
+  return unsupported();
+}
+extern "C" tofu_status tofu_scene_create_world(const tofu_scene*, const tofu_mesh*, tofu_world** out) {
+  if (out) *out = nullptr;
+  return unsupported();
+}
