@@ -22,9 +22,11 @@ function(tofu_add_device_plugin name)
     PREFIX "lib" OUTPUT_NAME tofu_device_${name} SUFFIX ".so"
     LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIR}
     C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-  # Only the public headers, plus the plugins' shared JSON config helpers.
+  # Only the public headers, plus the plugins' shared JSON config helpers and
+  # the strict JSON reader they share with scene files (header-only, public tofu.h only).
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/libtofu/include
-                                               ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common)
+                                               ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common
+                                               ${PROJECT_SOURCE_DIR}/libtofu/src/core/json)
   target_link_libraries(${target} PRIVATE tofu_warnings)
   target_link_options(${target} PRIVATE "LINKER:--no-undefined")
   # The loader refuses a plugin writable by group or others: do not let a

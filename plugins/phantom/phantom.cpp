@@ -194,8 +194,7 @@ tofu_status ph_create(const char* config, void** instance, char* error, size_t e
   try {
     json j = json::parse(config);
     tofu_sim::check_keys(j, {"device_name", "library_path", "offset", "scale", "auto_calibrate",
-                             "max_force"},
-                         "phantom config");
+                             "max_force"});
     d->device_name = tofu_sim::get_string(j, "device_name", d->device_name);
     const std::string library = tofu_sim::get_string(j, "library_path", "");
     tofu_sim::get_array(j, "offset", d->offset);

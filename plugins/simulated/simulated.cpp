@@ -47,13 +47,13 @@ struct Device {
 };
 
 Waypoint parse_waypoint(const json& j, size_t index) {
-  const std::string where = "waypoints[" + std::to_string(index) + "]";
+  const std::string where = "config.waypoints[" + std::to_string(index) + "]";
   check_keys(j, {"t", "position", "orientation"}, where);
   if (!j.contains("t") || !j.contains("position"))
     throw ConfigError(TOFU_E_PARSE, where + " needs 't' and 'position'");
   Waypoint w;
-  w.t = get_number(j, "t", 0);
-  get_array(j, "position", w.position);
+  w.t = get_number(j, "t", 0, where);
+  get_array(j, "position", w.position, where);
   get_quaternion(j, "orientation", w.orientation, where);
   return w;
 }
@@ -66,12 +66,13 @@ std::vector<Waypoint> parse_script(const json& j) {
     // The paper's experiment: from `start`, straight down (-Y) at `speed`
     // until `depth` is covered, then hold.
     const json& p = j.at("press");
-    check_keys(p, {"start", "speed", "depth", "orientation"}, "press");
+    check_keys(p, {"start", "speed", "depth", "orientation"}, "config.press");
     Waypoint a;
     a.position[1] = 0.031;
-    get_array(p, "start", a.position);
-    get_quaternion(p, "orientation", a.orientation, "press");
-    const double speed = get_number(p, "speed", 0.001), depth = get_number(p, "depth", 0.031);
+    get_array(p, "start", a.position, "config.press");
+    get_quaternion(p, "orientation", a.orientation, "config.press");
+    const double speed = get_number(p, "speed", 0.001, "config.press");
+    const double depth = get_number(p, "depth", 0.031, "config.press");
     if (!(speed > 0) || !(depth >= 0))
       throw ConfigError(TOFU_E_PARSE, "press needs 'speed' > 0 and 'depth' >= 0");
     Waypoint b = a;
@@ -105,11 +106,11 @@ void parse_coupled(const json& j, CoupledParams* p) {
     const json& f = j.at("user_force");
     if (f.is_array() && !f.empty() && f[0].is_object()) {  // a profile [{t, force}, ...]
       for (size_t i = 0; i < f.size(); ++i) {
-        const std::string where = "user_force[" + std::to_string(i) + "]";
+        const std::string where = "config.user_force[" + std::to_string(i) + "]";
         check_keys(f[i], {"t", "force"}, where);
         ForceKey k;
-        k.t = get_number(f[i], "t", 0);
-        get_array(f[i], "force", k.force);
+        k.t = get_number(f[i], "t", 0, where);
+        get_array(f[i], "force", k.force, where);
         if (i > 0 && k.t < p->user_force.back().t)
           throw ConfigError(TOFU_E_PARSE, where + ": time goes backwards");
         p->user_force.push_back(k);
@@ -128,18 +129,18 @@ void configure(Device* d, const json& j) {
     d->mode = Device::Mode::kScript;
     check_keys(j, {"mode", "rate", "realtime", "max_force", "workspace_min", "workspace_max",
                    "buttons", "waypoints", "press", "interpolation"},
-               "simulated script config");
+               "config");
   } else if (mode == "replay") {
     d->mode = Device::Mode::kReplay;
     check_keys(j, {"mode", "rate", "realtime", "max_force", "workspace_min", "workspace_max",
                    "buttons", "file", "speed", "interpolation"},
-               "simulated replay config");
+               "config");
   } else if (mode == "coupled") {
     d->mode = Device::Mode::kCoupled;
     check_keys(j, {"mode", "rate", "realtime", "max_force", "workspace_min", "workspace_max",
                    "buttons", "mass", "stiffness", "damping", "start", "target",
                    "target_velocity", "user_force", "orientation"},
-               "simulated coupled config");
+               "config");
   } else {
     throw ConfigError(TOFU_E_PARSE,
                       "config key 'mode' must be \"script\", \"replay\" or \"coupled\", got \"" +

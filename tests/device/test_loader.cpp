@@ -97,7 +97,7 @@ TEST_F(Loader, UnknownKeyIsAParseErrorNamingIt) {
   EXPECT_TRUE(contains(tofu_last_error(), "max_forse")) << tofu_last_error();
   EXPECT_EQ(tofu_device_open("simulated", "{\"mode\": \"script\", \"pres\": {}}", &dev_),
             TOFU_E_PARSE);
-  EXPECT_TRUE(contains(tofu_last_error(), "'pres'")) << tofu_last_error();
+  EXPECT_TRUE(contains(tofu_last_error(), "config.pres:")) << tofu_last_error();
 }
 
 TEST_F(Loader, FileWritableByOthersIsRefused) {

@@ -210,7 +210,7 @@ TEST_F(Phantom, RuntimeAbsentFailsAtOnceWithAClearMessage) {
 
 TEST_F(Phantom, UnknownConfigKeyIsAParseError) {
   EXPECT_EQ(tofu_device_open("phantom", "{\"device\": \"x\"}", &dev_), TOFU_E_PARSE);
-  EXPECT_TRUE(contains(tofu_last_error(), "'device'")) << tofu_last_error();
+  EXPECT_TRUE(contains(tofu_last_error(), "config.device:")) << tofu_last_error();
 }
 
 }  // namespace

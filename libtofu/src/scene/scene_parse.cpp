@@ -15,134 +15,21 @@
 
 #include "core/abi.h"
 #include "core/error.h"
+#include "core/json/strict_json.h"
 #include "scene/scene.h"
+#include "sim/world_def_check.h"
 
 namespace tofu::scene {
 namespace {
 
-using nlohmann::json;
+using json = tofu::json::Value;
 namespace fs = std::filesystem;
 
-struct ParseError {
-  tofu_status status;
-  std::string message;
-};
-
-[[noreturn]] void error(const std::string& path, const std::string& what) {
-  throw ParseError{TOFU_E_PARSE, path + ": " + what};
-}
-
-std::string join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-const char* type_name(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array";
-    case json::value_t::string: return "a string";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-    case json::value_t::number_float: return "a number";
-    default: return "not a value";
-  }
-}
-
-std::string fmt(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-
-// An object whose keys are all known; accessors with defaults and ranges.
-class Obj {
- public:
-  Obj(const json& j, std::string path, std::initializer_list<const char*> keys)
-      : j_(j), path_(std::move(path)) {
-    if (!j.is_object()) error(path_.empty() ? "scene" : path_, std::string("must be an object, got ") + type_name(j));
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      bool known = false;
-      for (const char* k : keys) known |= it.key() == k;
-      if (!known) {
-        std::string list;
-        for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + k;
-        error(join(path_, it.key()), "unknown key (known here: " + list + ")");
-      }
-    }
-  }
-  bool has(const char* key) const { return j_.contains(key); }
-  const json& at(const char* key) const { return j_.at(key); }
-  std::string path(const char* key) const { return join(path_, key); }
-
-  double number(const char* key, double def) const {
-    if (!has(key)) return def;
-    const json& v = j_.at(key);
-    if (!v.is_number()) error(path(key), std::string("must be a number, got ") + type_name(v));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) error(path(key), "must be finite");
-    return d;
-  }
-  double positive(const char* key, double def, const char* unit = "") const {
-    const double d = number(key, def);
-    if (!(d > 0)) error(path(key), std::string("must be > 0") + unit + ", got " + fmt(d));
-    return d;
-  }
-  double non_negative(const char* key, double def, const char* unit = "") const {
-    const double d = number(key, def);
-    if (!(d >= 0)) error(path(key), std::string("must be >= 0") + unit + ", got " + fmt(d));
-    return d;
-  }
-  double in_range(const char* key, double def, double lo, double hi) const {
-    const double d = number(key, def);
-    if (!(d >= lo && d <= hi))
-      error(path(key), "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(d));
-    return d;
-  }
-  uint32_t integer(const char* key, uint32_t def, uint32_t lo, uint32_t hi) const {
-    if (!has(key)) return def;
-    const json& v = j_.at(key);
-    if (!v.is_number_integer() && !v.is_number_unsigned())
-      error(path(key), std::string("must be an integer, got ") + type_name(v) +
-                           (v.is_number() ? " with a fraction" : ""));
-    const long long d = v.get<long long>();
-    if (d < (long long)lo || d > (long long)hi)
-      error(path(key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                           std::to_string(d));
-    return uint32_t(d);
-  }
-  bool boolean(const char* key, bool def) const {
-    if (!has(key)) return def;
-    const json& v = j_.at(key);
-    if (!v.is_boolean()) error(path(key), std::string("must be true or false, got ") + type_name(v));
-    return v.get<bool>();
-  }
-  std::string string(const char* key, const std::string& def) const {
-    if (!has(key)) return def;
-    const json& v = j_.at(key);
-    if (!v.is_string()) error(path(key), std::string("must be a string, got ") + type_name(v));
-    return v.get<std::string>();
-  }
-  void vector(const char* key, double* out, size_t n) const {
-    if (has(key)) read_vector(j_.at(key), path(key), out, n);
-  }
-
-  static void read_vector(const json& v, const std::string& where, double* out, size_t n) {
-    if (!v.is_array() || v.size() != n)
-      error(where, "must be an array of " + std::to_string(n) + " numbers, got " +
-                       (v.is_array() ? std::to_string(v.size()) + " elements" : std::string(type_name(v))));
-    for (size_t i = 0; i < n; ++i) {
-      if (!v[i].is_number()) error(where + "[" + std::to_string(i) + "]", "must be a number");
-      out[i] = v[i].get<double>();
-      if (!std::isfinite(out[i])) error(where + "[" + std::to_string(i) + "]", "must be finite");
-    }
-  }
-
- private:
-  const json& j_;
-  std::string path_;
-};
+using ParseError = tofu::json::Error;
+using Obj = tofu::json::Object;  // an object whose keys are all known
+using tofu::json::error;
+using tofu::json::fmt;
+using tofu::json::type_name;
 
 void check_quaternion(const double* q, const std::string& where) {
   const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -205,29 +92,41 @@ void parse_material(const json& j, tofu_scene& s) {
   for (const char* key : {"youngs_modulus", "poisson_ratio", "viscosity", "fracture_strain", "crush_strain",
                           "absolute_damping", "fracture_length"})
     if (paper && o.has(key)) error(o.path(key), "is a key of material.model \"solid\" (this material is \"paper\")");
+  // Keys to fields only: the ranges are the world's (check_world below).
   if (paper) {
-    m.spring_k = o.positive("spring_k", m.spring_k, " N/m");
-    m.damping_alpha = o.non_negative("damping_alpha", m.damping_alpha);
+    m.spring_k = o.number("spring_k", m.spring_k);
+    m.damping_alpha = o.number("damping_alpha", m.damping_alpha);
     m.stretch_limit = o.number("stretch_limit", m.stretch_limit);
-    if (!(m.stretch_limit > 1)) error(o.path("stretch_limit"), "must be > 1, got " + fmt(m.stretch_limit));
   } else {
-    m.youngs_modulus = o.positive("youngs_modulus", m.youngs_modulus, " Pa");
-    m.poisson_ratio = o.in_range("poisson_ratio", m.poisson_ratio, 0.0, 0.499);
-    m.viscosity = o.non_negative("viscosity", m.viscosity, " Pa s");
-    m.fracture_strain = o.positive("fracture_strain", m.fracture_strain);
-    m.crush_strain = o.in_range("crush_strain", m.crush_strain, 1e-9, 1.0 - 1e-9);
-    m.absolute_damping = o.non_negative("absolute_damping", m.absolute_damping, " 1/s");
-    m.fracture_length = o.non_negative("fracture_length", m.fracture_length, " m");
+    m.youngs_modulus = o.number("youngs_modulus", m.youngs_modulus);
+    m.poisson_ratio = o.number("poisson_ratio", m.poisson_ratio);
+    m.viscosity = o.number("viscosity", m.viscosity);
+    m.fracture_strain = o.number("fracture_strain", m.fracture_strain);
+    m.crush_strain = o.number("crush_strain", m.crush_strain);
+    m.absolute_damping = o.number("absolute_damping", m.absolute_damping);
+    m.fracture_length = o.number("fracture_length", m.fracture_length);
   }
   if (o.has("density")) {
-    m.density = o.positive("density", m.density, " kg/m^3");
+    m.density = o.number("density", m.density);
     m.total_mass = 0;  // the density gives the mass (object.mass, if also given, wins: parse_object runs after)
   }
-  m.friction_static = o.non_negative("friction_static", m.friction_static);
-  m.friction_dynamic = o.non_negative("friction_dynamic", m.friction_dynamic);
-  if (m.friction_dynamic > m.friction_static)
-    error(o.path("friction_dynamic"), "must not exceed material.friction_static (" + fmt(m.friction_static) +
-                                          "), got " + fmt(m.friction_dynamic));
+  m.friction_static = o.number("friction_static", m.friction_static);
+  m.friction_dynamic = o.number("friction_dynamic", m.friction_dynamic);
+}
+
+// The scene key of a tofu_world_def field: material.* are the same,
+// total_mass is object.mass, the rest live under simulation.
+std::string scene_key(const std::string& field) {
+  if (field == "material.total_mass") return "object.mass";
+  if (field.rfind("material.", 0) == 0) return field;
+  return "simulation." + field;
+}
+
+// The world's rules, once: tofu_world_create's own check, its sentence
+// under the scene's key ("material.youngs_modulus: must be > 0 Pa, got -1").
+void check_world(const tofu_world_def& w) {
+  DefProblem why;
+  if (check_world_def(w, &why) != TOFU_OK) error(scene_key(why.field), why.rule);
 }
 
 // The world's defaults are the model's: tofu_world_def_paper() for
@@ -256,9 +155,8 @@ void parse_simulation(const json& j, tofu_scene& s) {
   const Obj o(j, "simulation", {"time_step", "substeps", "integrator", "solver_iterations", "solver_tolerance",
                                 "gravity", "ground_height", "force_filter_window", "features", "threads"});
   tofu_world_def& w = s.world;
-  w.time_step = o.positive("time_step", w.time_step, " s");
-  if (w.time_step > 1) error(o.path("time_step"), "must be <= 1 s, got " + fmt(w.time_step));
-  w.substeps = o.integer("substeps", w.substeps, 0, 100000);
+  w.time_step = o.number("time_step", w.time_step);
+  w.substeps = o.integer("substeps", w.substeps, 0, UINT32_MAX);
   const std::string integrator = o.string("integrator", integrator_name(w.integrator));
   if (integrator == "exponential") w.integrator = TOFU_INTEGRATOR_EXPONENTIAL;
   else if (integrator == "symplectic_euler") w.integrator = TOFU_INTEGRATOR_SYMPLECTIC_EULER;
@@ -266,12 +164,14 @@ void parse_simulation(const json& j, tofu_scene& s) {
   else if (integrator == "xpbd") w.integrator = TOFU_INTEGRATOR_XPBD;
   else error(o.path("integrator"), "must be one of exponential, symplectic_euler, implicit_euler, xpbd, got \"" +
                                        integrator + "\"");
-  w.solver_iterations = o.integer("solver_iterations", w.solver_iterations, 0, 1000000);
-  w.solver_tolerance = o.non_negative("solver_tolerance", w.solver_tolerance);
-  w.threads = o.integer("threads", w.threads, 1, 64);
+  w.solver_iterations = o.integer("solver_iterations", w.solver_iterations, 0, UINT32_MAX);
+  w.solver_tolerance = o.number("solver_tolerance", w.solver_tolerance);
+  // A scene names a thread count (the C def's 0 means 1); the upper bound is the world's.
+  w.threads = o.integer("threads", w.threads, 0, UINT32_MAX);
+  if (w.threads == 0) error(o.path("threads"), "must be >= 1 (the threads a tick may use), got 0");
   o.vector("gravity", w.gravity, 3);
   w.ground_height = o.number("ground_height", w.ground_height);
-  w.force_filter_window = o.integer("force_filter_window", w.force_filter_window, 1, 10000);
+  w.force_filter_window = o.integer("force_filter_window", w.force_filter_window, 0, UINT32_MAX);
   if (o.has("features")) {
     const Obj f(o.at("features"), o.path("features"), {"cutting", "friction", "ground", "energy", "render_geometry"});
     const std::pair<const char*, uint32_t> bits[] = {{"cutting", TOFU_FEATURE_CUTTING},
@@ -332,7 +232,7 @@ void parse_tool(const json& j, tofu_scene& s) {
     if (!p.is_array() || p.size() < 4) error(o.path("points"), "must be an array of at least 4 points [x, y, z]");
     s.tool_points.resize(3 * p.size());
     for (size_t i = 0; i < p.size(); ++i)
-      Obj::read_vector(p[i], o.path("points") + "[" + std::to_string(i) + "]", &s.tool_points[3 * i], 3);
+      tofu::json::numbers(p[i], o.path("points") + "[" + std::to_string(i) + "]", &s.tool_points[3 * i], 3);
   } else if (o.has("points")) {
     error(o.path("points"), "only for a convex_hull tool");
   }
@@ -562,7 +462,7 @@ json parse_json(const std::string& text) {
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
-    throw ParseError{TOFU_E_PARSE, std::string("scene is not valid JSON: ") + e.what()};
+    throw ParseError(TOFU_E_PARSE, std::string("scene is not valid JSON: ") + e.what());
   }
 }
 
@@ -572,7 +472,7 @@ json parse_json(const std::string& text) {
 void apply_override(json& root, const std::string& set) {
   const size_t eq = set.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ParseError{TOFU_E_PARSE, "override \"" + set + "\": must be key.path=value"};
+    throw ParseError(TOFU_E_PARSE, "override \"" + set + "\": must be key.path=value");
   const std::string key = set.substr(0, eq), text = set.substr(eq + 1);
   json value;
   try {
@@ -588,13 +488,13 @@ void apply_override(json& root, const std::string& set) {
       const size_t close = key.find(']', i);
       const std::string digits = close == std::string::npos ? "" : key.substr(i + 1, close - i - 1);
       if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9)
-        throw ParseError{TOFU_E_PARSE, "override " + key + ": a bad index after " + (where.empty() ? "the start" : where)};
+        throw ParseError(TOFU_E_PARSE, "override " + key + ": a bad index after " + (where.empty() ? "the start" : where));
       const size_t n = std::stoul(digits);
       if (!at->is_array())
-        throw ParseError{TOFU_E_PARSE, "override " + key + ": " + where + " is not an array"};
+        throw ParseError(TOFU_E_PARSE, "override " + key + ": " + where + " is not an array");
       if (n >= at->size())
-        throw ParseError{TOFU_E_PARSE, "override " + key + ": " + where + "[" + digits + "] is out of range (" +
-                                           std::to_string(at->size()) + " elements)"};
+        throw ParseError(TOFU_E_PARSE, "override " + key + ": " + where + "[" + digits + "] is out of range (" +
+                                           std::to_string(at->size()) + " elements)");
       where += "[" + digits + "]";
       at = &(*at)[n];
       i = close + 1;
@@ -604,10 +504,10 @@ void apply_override(json& root, const std::string& set) {
     size_t end = key.find_first_of(".[", i);
     if (end == std::string::npos) end = key.size();
     const std::string name = key.substr(i, end - i);
-    if (name.empty()) throw ParseError{TOFU_E_PARSE, "override " + key + ": an empty key"};
+    if (name.empty()) throw ParseError(TOFU_E_PARSE, "override " + key + ": an empty key");
     if (at->is_null()) *at = json::object();
     if (!at->is_object())
-      throw ParseError{TOFU_E_PARSE, "override " + key + ": " + where + " is not an object"};
+      throw ParseError(TOFU_E_PARSE, "override " + key + ": " + where + " is not an object");
     where = where.empty() ? name : where + "." + name;
     at = &(*at)[name];
     i = end < key.size() && key[end] == '.' ? end + 1 : end;
@@ -619,7 +519,7 @@ std::unique_ptr<tofu_scene> parse(const std::string& text, const std::string& ba
                                   const char* const* sets = nullptr, size_t set_count = 0) {
   json root = parse_json(text);
   for (size_t k = 0; k < set_count; ++k) {
-    if (!sets[k]) throw ParseError{TOFU_E_PARSE, "override " + std::to_string(k) + " is NULL"};
+    if (!sets[k]) throw ParseError(TOFU_E_PARSE, "override " + std::to_string(k) + " is NULL");
     if (!root.is_object()) break;  // reported below as "scene: must be an object"
     apply_override(root, sets[k]);
   }
@@ -642,6 +542,7 @@ std::unique_ptr<tofu_scene> parse(const std::string& text, const std::string& ba
   if (o.has("material")) parse_material(o.at("material"), *s);
   if (o.has("object")) parse_object(o.at("object"), *s);
   if (o.has("simulation")) parse_simulation(o.at("simulation"), *s);
+  check_world(s->world);
   if (o.has("tool")) parse_tool(o.at("tool"), *s);
   else s->has_tool = false;
   if (o.has("motion")) parse_motion(o.at("motion"), *s);
@@ -770,7 +671,7 @@ extern "C" tofu_status tofu_scene_parse_with(const char* json, const char* base_
   try {
     return tofu::scene::finish(tofu::scene::parse(json, base_dir ? base_dir : "", sets, set_count), out);
   } catch (const ParseError& e) {
-    return fail(e.status, "%s", e.message.c_str());
+    return fail(e.status, "%s", e.what());
   } catch (const std::bad_alloc&) {
     return fail(TOFU_E_OUT_OF_MEMORY, "out of memory");
   } catch (const std::exception& e) {

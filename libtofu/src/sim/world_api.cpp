@@ -1,12 +1,15 @@
 // The world's C entry points: defaults, validation, creation, state access.
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
 #include "core/abi.h"
 #include "core/error.h"
 #include "sim/visible_surface.h"
+#include "sim/world_def_check.h"
 #include "sim/world.h"
 
 namespace {
@@ -31,54 +34,80 @@ double object_mass(const tofu_world& w) {
   return m.total_mass > 0 ? m.total_mass : m.density * w.mesh->volume;
 }
 
-// Checks every field; the message names it ("material.spring_k must be > 0, got -1").
-tofu_status validate(const tofu_world_def& d) {
-  using tofu::fail;
+__attribute__((format(printf, 3, 4))) tofu_status bad(tofu::DefProblem* why, const char* field, const char* format, ...) {
+  char rule[256];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(rule, sizeof rule, format, args);
+  va_end(args);
+  why->field = field;
+  why->rule = rule;
+  return TOFU_E_INVALID_ARGUMENT;
+}
+
+}  // namespace
+
+namespace tofu {
+
+// Every rule of a tofu_world_def, once: tofu_world_create runs it, and so
+// does a scene (scene_parse.cpp), which names its own key instead of the
+// field. The rule reads after the field ("must be > 0 N/m, got -1").
+tofu_status check_world_def(const tofu_world_def& d, DefProblem* why) {
   const tofu_material& m = d.material;
   const int model = m.model;
   if (model != TOFU_MODEL_PAPER && model != TOFU_MODEL_SOLID)
-    return fail(TOFU_E_INVALID_ARGUMENT, "material.model %d is neither TOFU_MODEL_PAPER (0) nor TOFU_MODEL_SOLID (1)", model);
-  if (!(std::isfinite(m.total_mass) && m.total_mass >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.total_mass must be > 0 kg (or 0: from material.density), got %g", m.total_mass);
-  if (!(std::isfinite(m.density) && m.density >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.density must be >= 0 kg/m^3, got %g", m.density);
-  if (m.total_mass == 0 && m.density == 0) return fail(TOFU_E_INVALID_ARGUMENT, "material.total_mass must be > 0 kg, got 0 (or set material.density, kg/m^3)");
+    return bad(why, "material.model", "is %d, neither TOFU_MODEL_PAPER (0) nor TOFU_MODEL_SOLID (1)", model);
+  if (!(std::isfinite(m.total_mass) && m.total_mass >= 0)) return bad(why, "material.total_mass", "must be > 0 kg (or 0: from material.density), got %g", m.total_mass);
+  if (!(std::isfinite(m.density) && m.density >= 0)) return bad(why, "material.density", "must be >= 0 kg/m^3, got %g", m.density);
+  if (m.total_mass == 0 && m.density == 0) return bad(why, "material.total_mass", "must be > 0 kg, got 0 (or set material.density, kg/m^3)");
   if (model == TOFU_MODEL_PAPER) {
-    if (!finite_positive(m.spring_k)) return fail(TOFU_E_INVALID_ARGUMENT, "material.spring_k must be > 0 N/m, got %g", m.spring_k);
-    if (!(std::isfinite(m.damping_alpha) && m.damping_alpha >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.damping_alpha must be >= 0, got %g", m.damping_alpha);
-    if (!(std::isfinite(m.stretch_limit) && m.stretch_limit > 1)) return fail(TOFU_E_INVALID_ARGUMENT, "material.stretch_limit must be > 1, got %g", m.stretch_limit);
+    if (!finite_positive(m.spring_k)) return bad(why, "material.spring_k", "must be > 0 N/m, got %g", m.spring_k);
+    if (!(std::isfinite(m.damping_alpha) && m.damping_alpha >= 0)) return bad(why, "material.damping_alpha", "must be >= 0, got %g", m.damping_alpha);
+    if (!(std::isfinite(m.stretch_limit) && m.stretch_limit > 1)) return bad(why, "material.stretch_limit", "must be > 1, got %g", m.stretch_limit);
   } else {
-    if (!finite_positive(m.youngs_modulus)) return fail(TOFU_E_INVALID_ARGUMENT, "material.youngs_modulus must be > 0 Pa, got %g", m.youngs_modulus);
+    if (!finite_positive(m.youngs_modulus)) return bad(why, "material.youngs_modulus", "must be > 0 Pa, got %g", m.youngs_modulus);
     if (!(std::isfinite(m.poisson_ratio) && m.poisson_ratio >= 0 && m.poisson_ratio <= 0.499))
-      return fail(TOFU_E_INVALID_ARGUMENT, "material.poisson_ratio must be in [0, 0.499], got %g", m.poisson_ratio);
-    if (!(std::isfinite(m.viscosity) && m.viscosity >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.viscosity must be >= 0 Pa s, got %g", m.viscosity);
-    if (!finite_positive(m.fracture_strain)) return fail(TOFU_E_INVALID_ARGUMENT, "material.fracture_strain must be > 0, got %g", m.fracture_strain);
+      return bad(why, "material.poisson_ratio", "must be in [0, 0.499], got %g", m.poisson_ratio);
+    if (!(std::isfinite(m.viscosity) && m.viscosity >= 0)) return bad(why, "material.viscosity", "must be >= 0 Pa s, got %g", m.viscosity);
+    if (!finite_positive(m.fracture_strain)) return bad(why, "material.fracture_strain", "must be > 0, got %g", m.fracture_strain);
     if (!(std::isfinite(m.crush_strain) && m.crush_strain > 0 && m.crush_strain < 1))
-      return fail(TOFU_E_INVALID_ARGUMENT, "material.crush_strain must be in (0, 1), got %g", m.crush_strain);
+      return bad(why, "material.crush_strain", "must be in (0, 1), got %g", m.crush_strain);
     if (!(std::isfinite(m.absolute_damping) && m.absolute_damping >= 0))
-      return fail(TOFU_E_INVALID_ARGUMENT, "material.absolute_damping must be >= 0 1/s, got %g", m.absolute_damping);
+      return bad(why, "material.absolute_damping", "must be >= 0 1/s, got %g", m.absolute_damping);
     if (!(std::isfinite(m.fracture_length) && m.fracture_length >= 0))
-      return fail(TOFU_E_INVALID_ARGUMENT, "material.fracture_length must be >= 0 m (0: no scaling), got %g", m.fracture_length);
+      return bad(why, "material.fracture_length", "must be >= 0 m (0: no scaling), got %g", m.fracture_length);
     if (d.integrator != TOFU_INTEGRATOR_SYMPLECTIC_EULER)
-      return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not available with material.model TOFU_MODEL_SOLID: use "
-                  "TOFU_INTEGRATOR_SYMPLECTIC_EULER (docs/material.md says why)", d.integrator);
+      return bad(why, "integrator", "%d is not available with material.model TOFU_MODEL_SOLID: use "
+                 "TOFU_INTEGRATOR_SYMPLECTIC_EULER (docs/material.md says why)", d.integrator);
   }
-  if (!(std::isfinite(m.friction_static) && m.friction_static >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_static must be >= 0, got %g", m.friction_static);
-  if (!(std::isfinite(m.friction_dynamic) && m.friction_dynamic >= 0)) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic must be >= 0, got %g", m.friction_dynamic);
-  if (m.friction_dynamic > m.friction_static) return fail(TOFU_E_INVALID_ARGUMENT, "material.friction_dynamic (%g) must not exceed material.friction_static (%g)", m.friction_dynamic, m.friction_static);
-  if (!(finite_positive(d.time_step) && d.time_step <= 1.0)) return fail(TOFU_E_INVALID_ARGUMENT, "time_step must be in (0, 1] s, got %g", d.time_step);
-  if (d.substeps > kMaxSubsteps) return fail(TOFU_E_INVALID_ARGUMENT, "substeps must be in [0, %u] (0: as many as the stable step needs), got %u", kMaxSubsteps, d.substeps);
+  if (!(std::isfinite(m.friction_static) && m.friction_static >= 0)) return bad(why, "material.friction_static", "must be >= 0, got %g", m.friction_static);
+  if (!(std::isfinite(m.friction_dynamic) && m.friction_dynamic >= 0)) return bad(why, "material.friction_dynamic", "must be >= 0, got %g", m.friction_dynamic);
+  if (m.friction_dynamic > m.friction_static) return bad(why, "material.friction_dynamic", "must not exceed material.friction_static (%g), got %g", m.friction_static, m.friction_dynamic);
+  if (!(finite_positive(d.time_step) && d.time_step <= 1.0)) return bad(why, "time_step", "must be in (0, 1] s, got %g", d.time_step);
+  if (d.substeps > kMaxSubsteps) return bad(why, "substeps", "must be in [0, %u] (0: as many as the stable step needs), got %u", kMaxSubsteps, d.substeps);
   if (const int integrator = d.integrator;
       integrator < TOFU_INTEGRATOR_EXPONENTIAL || integrator > TOFU_INTEGRATOR_XPBD)
-    return fail(TOFU_E_INVALID_ARGUMENT, "integrator %d is not a tofu_integrator", integrator);
-  if (d.solver_iterations > 1000000) return fail(TOFU_E_INVALID_ARGUMENT, "solver_iterations must be <= 1000000 (0: the integrator's default), got %u", d.solver_iterations);
+    return bad(why, "integrator", "%d is not a tofu_integrator", integrator);
+  if (d.solver_iterations > 1000000) return bad(why, "solver_iterations", "must be <= 1000000 (0: the integrator's default), got %u", d.solver_iterations);
   if (!(std::isfinite(d.solver_tolerance) && d.solver_tolerance >= 0 && d.solver_tolerance < 1))
-    return fail(TOFU_E_INVALID_ARGUMENT, "solver_tolerance must be in [0, 1) (0: the default 1e-10), got %g", d.solver_tolerance);
+    return bad(why, "solver_tolerance", "must be in [0, 1) (0: the default 1e-10), got %g", d.solver_tolerance);
   if (d.threads > tofu::kMaxThreads)
-    return fail(TOFU_E_INVALID_ARGUMENT, "threads must be <= %u (0 or 1: the calling thread only), got %u",
-                tofu::kMaxThreads, d.threads);
-  if (!tofu::finite3(d.gravity)) return fail(TOFU_E_INVALID_ARGUMENT, "gravity must be finite, got (%g, %g, %g)", d.gravity[0], d.gravity[1], d.gravity[2]);
-  if (!std::isfinite(d.ground_height)) return fail(TOFU_E_INVALID_ARGUMENT, "ground_height must be finite, got %g", d.ground_height);
-  if (d.force_filter_window < 1 || d.force_filter_window > 10000) return fail(TOFU_E_INVALID_ARGUMENT, "force_filter_window must be in [1, 10000] ticks, got %u", d.force_filter_window);
-  if (d.features & ~uint32_t(TOFU_FEATURE_ALL)) return fail(TOFU_E_INVALID_ARGUMENT, "features has unknown bits 0x%x", d.features & ~uint32_t(TOFU_FEATURE_ALL));
+    return bad(why, "threads", "must be <= %u (0 or 1: the calling thread only), got %u", tofu::kMaxThreads, d.threads);
+  if (!tofu::finite3(d.gravity)) return bad(why, "gravity", "must be finite, got (%g, %g, %g)", d.gravity[0], d.gravity[1], d.gravity[2]);
+  if (!std::isfinite(d.ground_height)) return bad(why, "ground_height", "must be finite, got %g", d.ground_height);
+  if (d.force_filter_window < 1 || d.force_filter_window > 10000) return bad(why, "force_filter_window", "must be in [1, 10000] ticks, got %u", d.force_filter_window);
+  if (d.features & ~uint32_t(TOFU_FEATURE_ALL)) return bad(why, "features", "has unknown bits 0x%x", d.features & ~uint32_t(TOFU_FEATURE_ALL));
+  return TOFU_OK;
+}
+
+}  // namespace tofu
+
+namespace {
+
+tofu_status validate(const tofu_world_def& d) {
+  tofu::DefProblem why;
+  if (const tofu_status s = tofu::check_world_def(d, &why); s != TOFU_OK)
+    return tofu::fail(s, "%s %s", why.field.c_str(), why.rule.c_str());
   return TOFU_OK;
 }
 
