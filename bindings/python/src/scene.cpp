@@ -1,5 +1,6 @@
-// Scene: tofu_scene.h, and make_world + drive, which tick a scene on a World
-// the caller keeps (what libtofu.sweep measures).
+// Scene: tofu_scene.h. run() is tofu_scene_run; make_world() is
+// tofu_scene_create_world and drive() runs tofu_scene_run's loop on that World
+// with an on_tick that keeps the per-tick record (what libtofu.sweep measures).
 #include <unistd.h>
 
 #include <chrono>
@@ -168,6 +169,51 @@ std::vector<std::string> set_args(py::handle set) {
 // The bytes drive() keeps per tick: time, tick, 3 x 3 doubles, 4 counts.
 constexpr size_t kRowBytes = sizeof(double) * 10 + sizeof(uint64_t) * 4;
 
+// Scene.drive's record, kept by tofu_scene_run's on_tick without the GIL; it
+// takes the GIL every 1000 ticks to look for Ctrl-C.
+struct TickRecord {
+  std::vector<double> time, pos, force, filt;
+  std::vector<uint64_t> tick, contacts, alive, cut;
+  bool has_tool = false;
+  bool out_of_memory = false;
+  uint64_t since_signals = 0;
+  std::optional<py::error_already_set> interrupt;
+
+  void reserve(size_t rows) {
+    for (auto* v : {&time, &pos, &force, &filt}) v->reserve(v == &time ? rows : 3 * rows);
+    for (auto* v : {&tick, &contacts, &alive, &cut}) v->reserve(rows);
+  }
+  void add(tofu_world* w, const tofu_step_report& r) {
+    double p[3] = {0, 0, 0};
+    if (has_tool) tofu_world_get_tool_pose(w, p, nullptr);
+    time.push_back(r.time);
+    tick.push_back(r.tick);
+    for (int k = 0; k < 3; ++k) {
+      pos.push_back(p[k]);
+      force.push_back(r.tool_force[k]);
+      filt.push_back(r.tool_force_filtered[k]);
+    }
+    contacts.push_back(r.contact_count);
+    alive.push_back(r.springs_alive);
+    cut.push_back(r.springs_cut_last_tick);
+  }
+  static tofu_status on_tick(void* user, tofu_world* w, const tofu_step_report* r) {
+    auto* rec = static_cast<TickRecord*>(user);
+    try {
+      rec->add(w, *r);
+    } catch (const std::bad_alloc&) {
+      rec->out_of_memory = true;
+      return TOFU_E_OUT_OF_MEMORY;
+    }
+    if (++rec->since_signals < 1000) return TOFU_OK;
+    rec->since_signals = 0;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return TOFU_OK;
+    rec->interrupt.emplace();
+    return TOFU_E_CANCELLED;
+  }
+};
+
 double physical_memory_bytes() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
@@ -323,24 +369,35 @@ void bind_scene(py::module_& m) {
           "make_world",
           [](const Scene& sc, py::object mesh, py::object tool_position, py::object tool_orientation) {
             const tofu_scene_info i = sc.info();
+            tofu_status s = TOFU_OK;
+            std::string msg;
             if (mesh.is_none()) {
-              auto built = build_mesh(i.mesh, i.mesh_file);
-              mesh = py::cast(std::move(built));
+              tofu_mesh* m = nullptr;
+              {
+                py::gil_scoped_release nogil;
+                if ((s = tofu_scene_build_mesh(sc.scene, &m)) != TOFU_OK) msg = last_error();
+              }
+              if (s != TOFU_OK) fail(s, msg);
+              mesh = py::cast(std::make_unique<Mesh>(m));
             }
-            as<Mesh>(mesh, "mesh", "a Mesh built from the scene's object, or None");
-            // The scene's own world def: its model, material and every parameter.
-            auto w = create_world(mesh, i.world);
+            Mesh& me = as<Mesh>(mesh, "mesh", "a Mesh built from the scene's object, or None");
+            auto w = std::make_unique<World>();
+            {
+              py::gil_scoped_release nogil;
+              if ((s = tofu_scene_create_world(sc.scene, me.mesh, &w->world)) != TOFU_OK) msg = last_error();
+            }
+            if (s != TOFU_OK) fail(s, msg);
+            w->mesh = mesh;
+            w->spring_count = me.info.spring_count;
             if (i.has_tool) {
               Tool t{i.tool, {}};
               if (i.tool.points && i.tool.point_count)
                 t.points.assign(i.tool.points, i.tool.points + 3 * i.tool.point_count);
-              py::object tool = py::cast(std::move(t));
-              check(tofu_world_set_tool(w->world, tool.cast<Tool&>().c_def()));
-              w->tool = tool;
-              double p[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};
-              if (i.motion == TOFU_SCENE_MOTION_WAYPOINTS) {
-                check(tofu_scene_tool_pose(sc.scene, 0.0, p, q));
-              } else {
+              w->tool = py::cast(std::move(t));
+              const bool moved = !tool_position.is_none() || !tool_orientation.is_none();
+              if (moved && i.motion != TOFU_SCENE_MOTION_WAYPOINTS) {
+                double p[3], q[4];
+                check(tofu_world_get_tool_pose(w->world, p, q));
                 if (!tool_position.is_none()) {
                   const auto v = vec<3>(tool_position, "tool_position");
                   for (int k = 0; k < 3; ++k) p[k] = v[k];
@@ -349,25 +406,25 @@ void bind_scene(py::module_& m) {
                   const auto v = vec<4>(tool_orientation, "tool_orientation");
                   for (int k = 0; k < 4; ++k) q[k] = v[k];
                 }
+                // Set afresh, so that this pose places the tool as the scene's would (no sweep).
+                check(tofu_world_set_tool(w->world, w->tool.cast<Tool&>().c_def()));
+                check(tofu_world_set_tool_pose(w->world, p, q));
               }
-              check(tofu_world_set_tool_pose(w->world, p, q));
             }
             return w;
           },
           "mesh"_a = py::none(), "tool_position"_a = py::none(), "tool_orientation"_a = py::none(),
-          "A World as tofu_scene_run builds it: the scene's mesh (or `mesh`, one built\n"
-          "from the same object, to share it), world def (its model and material) and\n"
-          "tool, the tool placed at the motion's pose at t = 0. A scene whose motion is\n"
-          "'none' gives its tool pose here (tofu_scene_info does not carry it).")
+          "tofu_scene_create_world: a World as tofu_scene_run builds it, the scene's\n"
+          "mesh (or `mesh`, one built from the same object, to share it), world def\n"
+          "(its model and material) and tool, the tool placed where the run starts it\n"
+          "(the motion's pose at t = 0, else tool.position). tool_position and\n"
+          "tool_orientation place it elsewhere when the motion is not scripted.")
       .def(
           "drive",
           [](const Scene& sc, py::object world, py::object ticks_obj, py::object raise_obj) {
             World& w = as<World>(world, "world", "a World (Scene.make_world())");
             const bool raise_on_error = flag(raise_obj, "raise_on_error");
             const tofu_scene_info i = sc.info();
-            if (i.motion == TOFU_SCENE_MOTION_DEVICE)
-              fail(TOFU_E_STATE, "drive: the scene's tool is driven by a device; use run()");
-            const bool scripted = i.motion == TOFU_SCENE_MOTION_WAYPOINTS && i.has_tool;
             const uint64_t ticks = ticks_obj.is_none() ? i.ticks : count(ticks_obj, "ticks");
             // The record of every tick is kept: refuse what cannot fit before ticking.
             const double need = (double(ticks) + 1.0) * double(kRowBytes), have = physical_memory_bytes();
@@ -378,70 +435,43 @@ void bind_scene(py::module_& m) {
                        " GB), more than this machine's " + fmt(have / 1e9) +
                        " GB of memory: drive fewer ticks at a time (the world goes on where it stopped)");
             tofu_world* tw = w.use();
-            const double tau = get_def(w).time_step;
             Busy busy(w.stepping, kSteppedElsewhere);
-            std::vector<double> time, pos, force, filt;
-            std::vector<uint64_t> tick, contacts, alive, cut;
+            TickRecord rec;
+            rec.has_tool = i.has_tool != 0;
             tofu_step_report r{};
             r.struct_size = sizeof r;
-            auto record = [&] {
-              double p[3] = {0, 0, 0};
-              if (i.has_tool) tofu_world_get_tool_pose(tw, p, nullptr);
-              time.push_back(r.time);
-              tick.push_back(r.tick);
-              for (int k = 0; k < 3; ++k) {
-                pos.push_back(p[k]);
-                force.push_back(r.tool_force[k]);
-                filt.push_back(r.tool_force_filtered[k]);
-              }
-              contacts.push_back(r.contact_count);
-              alive.push_back(r.springs_alive);
-              cut.push_back(r.springs_cut_last_tick);
-            };
+            check(tofu_world_get_report(tw, &r));
+            try {
+              rec.reserve(size_t(std::min<uint64_t>(ticks, uint64_t(1) << 20)) + 1);
+              rec.add(tw, r);
+            } catch (const std::bad_alloc&) {
+              rec.out_of_memory = true;
+            }
             tofu_status s = TOFU_OK;
             std::string msg;
-            bool interrupted = false;
-            size_t rows = 0;
             const auto t0 = std::chrono::steady_clock::now();
-            try {
-              const size_t first = size_t(std::min<uint64_t>(ticks, uint64_t(1) << 20)) + 1;
-              for (auto* v : {&time, &pos, &force, &filt}) v->reserve(v == &time ? first : 3 * first);
-              for (auto* v : {&tick, &contacts, &alive, &cut}) v->reserve(first);
-              check(tofu_world_get_report(tw, &r));
-              const uint64_t tick0 = r.tick;
-              record();
-              for (uint64_t k = 1; k <= ticks && s == TOFU_OK && !interrupted;) {
-                const uint64_t end = std::min<uint64_t>(ticks, k + 999);  // ~1000 ticks without the GIL
-                {
-                  py::gil_scoped_release nogil;
-                  for (; k <= end; ++k) {
-                    if (scripted) {
-                      double p[3], q[4];
-                      const double t = double(tick0 + k) * tau;
-                      tofu_scene_tool_pose(sc.scene, t, p, q);
-                      if ((s = tofu_world_set_tool_pose(tw, p, q)) != TOFU_OK) {
-                        msg = last_error();
-                        break;
-                      }
-                    }
-                    if ((s = tofu_world_step(tw, 1)) != TOFU_OK) {
-                      msg = last_error();
-                      break;
-                    }
-                    tofu_world_get_report(tw, &r);
-                    record();
-                  }
-                }
-                if (PyErr_CheckSignals() != 0) interrupted = true;
-                if (k == 0) break;  // k wrapped past 2^64 - 1: every tick is done
-              }
-            } catch (const std::bad_alloc&) {
-              fail(TOFU_E_OUT_OF_MEMORY, "drive: out of memory for the record after " +
-                                             std::to_string(time.size()) + " rows: drive fewer ticks at a time");
+            if (ticks > 0 && !rec.out_of_memory) {
+              // The scene's own loop (tofu_scene_run) on this world, the record kept by on_tick.
+              tofu_scene_run_def d = tofu_scene_run_def_default();
+              d.world = tw;
+              d.ticks = ticks;
+              d.no_outputs = 1;
+              d.on_tick = &TickRecord::on_tick;
+              d.user = &rec;
+              tofu_scene_summary sum{};
+              sum.struct_size = sizeof sum;
+              py::gil_scoped_release nogil;
+              if ((s = tofu_scene_run(sc.scene, &d, &sum)) != TOFU_OK) msg = last_error();
             }
-            rows = time.size();
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            if (interrupted) throw py::error_already_set();
+            if (rec.interrupt) {
+              py::error_already_set e = std::move(*rec.interrupt);
+              throw e;
+            }
+            if (rec.out_of_memory)
+              fail(TOFU_E_OUT_OF_MEMORY, "drive: out of memory for the record after " +
+                                             std::to_string(rec.time.size()) + " rows: drive fewer ticks at a time");
+            const size_t rows = rec.time.size();
             auto arr = [&](const auto& v, py::ssize_t cols) {
               using T = typename std::decay_t<decltype(v)>::value_type;
               std::vector<py::ssize_t> shape{py::ssize_t(rows)};
@@ -450,10 +480,11 @@ void bind_scene(py::module_& m) {
               if (rows) std::memcpy(a.mutable_data(), v.data(), rows * size_t(cols) * sizeof(T));
               return a;
             };
-            py::dict out("time"_a = arr(time, 1), "tick"_a = arr(tick, 1), "tool_position"_a = arr(pos, 3),
-                         "force"_a = arr(force, 3), "force_filtered"_a = arr(filt, 3),
-                         "contacts"_a = arr(contacts, 1), "springs_alive"_a = arr(alive, 1),
-                         "springs_cut"_a = arr(cut, 1), "ticks"_a = uint64_t(rows - 1), "wall_seconds"_a = wall,
+            py::dict out("time"_a = arr(rec.time, 1), "tick"_a = arr(rec.tick, 1),
+                         "tool_position"_a = arr(rec.pos, 3), "force"_a = arr(rec.force, 3),
+                         "force_filtered"_a = arr(rec.filt, 3), "contacts"_a = arr(rec.contacts, 1),
+                         "springs_alive"_a = arr(rec.alive, 1), "springs_cut"_a = arr(rec.cut, 1),
+                         "ticks"_a = uint64_t(rows - 1), "wall_seconds"_a = wall,
                          "ticks_per_second"_a = wall > 0 ? double(rows - 1) / wall : 0.0, "status"_a = int(s),
                          "error"_a = msg);
             if (s != TOFU_OK && raise_on_error) {
@@ -464,16 +495,17 @@ void bind_scene(py::module_& m) {
             return out;
           },
           "world"_a, "ticks"_a = py::none(), "raise_on_error"_a = true,
-          "Step `world` (from make_world) through the scene's motion as tofu_scene_run\n"
-          "does (pose at k*tau, one tick, report), `ticks` ticks (None: the scene's), and\n"
-          "return the per-tick record as a dict of arrays (row 0 = before the first\n"
-          "tick): time, tick, tool_position (n, 3), force (n, 3, eq 6), force_filtered\n"
-          "(n, 3, eq 7), contacts, springs_alive, springs_cut (that tick); plus ticks,\n"
-          "wall_seconds, ticks_per_second, status (0 or the tofu_status of the failing\n"
-          "tick, which is rolled back) and error. raise_on_error=False returns a failed\n"
-          "run's record instead of raising (the error then has .trace). The record is\n"
-          "kept in memory (112 bytes a tick): more ticks than fit are OutOfMemory before\n"
-          "any tick. Answers Ctrl-C (KeyboardInterrupt) every ~1000 ticks.")
+          "Step `world` (from make_world) through the scene's motion by tofu_scene_run's\n"
+          "own loop (tofu_scene_run_def.world, no outputs written), `ticks` ticks (None:\n"
+          "the scene's), and return the per-tick record as a dict of arrays (row 0 =\n"
+          "before the first tick): time, tick, tool_position (n, 3), force (n, 3, eq 6),\n"
+          "force_filtered (n, 3, eq 7), contacts, springs_alive, springs_cut (that tick);\n"
+          "plus ticks, wall_seconds, ticks_per_second, status (0 or the tofu_status of\n"
+          "the failing tick, which is rolled back) and error. raise_on_error=False\n"
+          "returns a failed run's record instead of raising (the error then has .trace).\n"
+          "The record is kept in memory (112 bytes a tick): more ticks than fit are\n"
+          "OutOfMemory before any tick. Answers Ctrl-C (KeyboardInterrupt) every ~1000\n"
+          "ticks.")
       .def("__repr__", [](const Scene& sc) {
         const tofu_scene_info i = sc.info();
         return "<libtofu.Scene '" + std::string(i.name ? i.name : "") + "' " + fmt(i.duration) + " s>";

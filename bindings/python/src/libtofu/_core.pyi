@@ -444,8 +444,9 @@ class World:
 class Scene:
     """A parsed JSON scene (tofu_scene.h, docs/scene-format.md).
 
-    run() is tofu_scene_run; make_world() + drive() run the same ticks on a World
-    you keep and return the per-tick record (what libtofu.sweep measures).
+    run() is tofu_scene_run; make_world() is tofu_scene_create_world and drive() runs
+    tofu_scene_run's own loop on that World, returning the per-tick record (what
+    libtofu.sweep measures).
     """
 
     @staticmethod
@@ -487,9 +488,12 @@ class Scene:
         tool_position: Optional[ArrayLike] = None,
         tool_orientation: Optional[ArrayLike] = None,
     ) -> World:
-        """A World as tofu_scene_run builds it (mesh: share one built from the same object)."""
+        """tofu_scene_create_world: a World as tofu_scene_run builds it, the tool where the
+        run starts it (mesh: share one built from the same object; tool_position and
+        tool_orientation: elsewhere, when the motion is not scripted)."""
     def drive(self, world: World, ticks: Optional[int] = None, raise_on_error: bool = True) -> Dict[str, Any]:
-        """Step world through the scene's motion; per-tick arrays time, tick, tool_position,
+        """Step world through the scene's motion by tofu_scene_run's loop (no outputs
+        written); per-tick arrays time, tick, tool_position,
         force, force_filtered, contacts, springs_alive, springs_cut, plus ticks, wall_seconds,
         ticks_per_second, status, error. More ticks than their record fits in memory:
         OutOfMemory before any tick. Answers Ctrl-C."""

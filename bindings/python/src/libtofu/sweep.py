@@ -456,10 +456,8 @@ def _run_doc(doc, base_dir, reference, want_curve):
     try:
         scene = _core.Scene.parse(doc, base_dir)
         mesh = _mesh_for(scene, doc, base_dir)
-        pose = get_path(doc, "tool.position")
-        orient = get_path(doc, "tool.orientation")
-        world = scene.make_world(mesh, pose, orient)
-        trace = scene.drive(world, raise_on_error=False)
+        world = scene.make_world(mesh)  # the tool where the scene starts it
+        trace = scene.drive(world, raise_on_error=False)  # tofu_scene_run's loop
     except TofuError as e:
         row = dict(empty, status=e.status_name, error=str(e))
         return row, None
