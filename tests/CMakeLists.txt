@@ -25,7 +25,7 @@ add_executable(tofu_unit_tests
   unit/test_world_spring_pair.cpp
   unit/test_world_surface.cpp
   unit/test_world_tool.cpp)
-target_link_libraries(tofu_unit_tests PRIVATE tofu::tofu GTest::gtest_main Eigen3::Eigen tofu_warnings)
+target_link_libraries(tofu_unit_tests PRIVATE tofu::cpp GTest::gtest_main Eigen3::Eigen tofu_warnings)
 target_compile_definitions(tofu_unit_tests PRIVATE TOFU_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(tofu_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

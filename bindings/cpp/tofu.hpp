@@ -9,9 +9,12 @@
 //   world.step();
 //   tofu_step_report r = world.report();
 //
-// - RAII owners tofu::Mesh, tofu::World, tofu::Device, tofu::Runner: movable,
-//   not copyable; the destructor frees the handle (a moved-from object holds
-//   nothing). get() gives the C handle for calls this header does not wrap.
+// - RAII owners tofu::Mesh, tofu::World, tofu::Device, tofu::Runner,
+//   tofu::Scene, and the plain owners tofu::Recording, tofu::RecordingReader
+//   and tofu::Renderer: movable, not copyable; the destructor frees the
+//   handle (a moved-from object holds nothing). get() gives the C handle for
+//   calls this header does not wrap; each also adopts a handle a C call made
+//   (tofu::World(raw)), so C-level code and tests share one owner.
 // - Every failing call throws tofu::Error, carrying the tofu_status and the
 //   tofu_last_error() sentence.
 // - Arrays are tofu::Span<const T>: a pointer and a count into the library's
@@ -35,6 +38,9 @@
 
 #include "tofu/tofu.h"
 #include "tofu/tofu_device.h"
+#include "tofu/tofu_io.h"
+#include "tofu/tofu_render.h"
+#include "tofu/tofu_scene.h"
 
 namespace tofu {
 
@@ -266,6 +272,12 @@ inline tofu_tool_def convex_hull(const std::vector<double>& points) {
 class World {
  public:
   World() noexcept = default;
+  // Takes ownership of a handle made by the C API (its mesh must outlive it).
+  explicit World(tofu_world* adopt) noexcept : h_(adopt) {
+    tofu_mesh_info i{};
+    i.struct_size = sizeof i;
+    if (adopt && tofu_mesh_get_info(tofu_world_mesh(adopt), &i) == TOFU_OK) spring_count_ = i.spring_count;
+  }
   // The mesh must outlive the world.
   explicit World(const Mesh& mesh, const tofu_world_def& def = tofu_world_def_default()) {
     tofu_world* w = nullptr;
@@ -339,6 +351,8 @@ class World {
 class Device {
  public:
   Device() noexcept = default;
+  // Takes ownership of a handle made by the C API.
+  explicit Device(tofu_device* adopt) noexcept : h_(adopt) {}
   // A plugin by name (TOFU_PLUGIN_PATH, then the install's folder) or path,
   // with its JSON config.
   static Device open(const std::string& name_or_path, const std::string& config_json = "{}") {
@@ -452,6 +466,72 @@ class Runner {
   Handle h_;
   size_t node_count_ = 0, spring_count_ = 0;
 };
+
+// -------------------------------------------------------------------- scene
+
+// A parsed scene file (tofu_scene.h, docs/scene-format.md).
+class Scene {
+ public:
+  Scene() noexcept = default;
+  // Takes ownership of a handle made by the C API.
+  explicit Scene(tofu_scene* adopt) noexcept : h_(adopt) {}
+  static Scene load(const std::string& path) {
+    tofu_scene* s = nullptr;
+    check(tofu_scene_load(path.c_str(), &s));
+    return Scene(s);
+  }
+  // base_dir resolves a relative object.file ("": the current directory).
+  static Scene parse(const std::string& json, const std::string& base_dir = "") {
+    tofu_scene* s = nullptr;
+    check(tofu_scene_parse(json.c_str(), base_dir.empty() ? nullptr : base_dir.c_str(), &s));
+    return Scene(s);
+  }
+  tofu_scene_info info() const {
+    tofu_scene_info i{};
+    i.struct_size = sizeof i;
+    check(tofu_scene_get_info(h(), &i));
+    return i;
+  }
+  // The scene's mesh, and its world on a mesh (the mesh must outlive the world).
+  Mesh build_mesh() const {
+    tofu_mesh* m = nullptr;
+    check(tofu_scene_build_mesh(h(), &m));
+    return Mesh(m);
+  }
+  World create_world(const Mesh& mesh) const {
+    tofu_world* w = nullptr;
+    check(tofu_scene_create_world(h(), mesh.get(), &w));
+    return World(w);
+  }
+  // tofu_scene_run; a failing run throws Error (the summary as far as it got is lost: use the C call to keep it).
+  tofu_scene_summary run(const tofu_scene_run_def& def = tofu_scene_run_def_default()) const {
+    tofu_scene_summary sum{};
+    sum.struct_size = sizeof sum;
+    check(tofu_scene_run(h(), &def, &sum));
+    return sum;
+  }
+
+  tofu_scene* get() const noexcept { return h_.get(); }
+  tofu_scene* release() noexcept { return h_.release(); }
+  explicit operator bool() const noexcept { return bool(h_); }
+
+ private:
+  tofu_scene* h() const { return h_.checked("tofu::Scene"); }
+  detail::Handle<tofu_scene, tofu_scene_destroy> h_;
+};
+
+// ------------------------------------------------- recordings and pictures
+
+// Plain owners of the io and render handles (tofu_io.h, tofu_render.h), made
+// by their C calls: tofu::Recording rec(raw); rec.get(). A recording is
+// closed by its destructor without a status: call tofu_recording_close(
+// rec.release()) to see a failed write.
+namespace detail {
+inline void close_recording(tofu_recording* r) { tofu_recording_close(r); }
+}  // namespace detail
+using Recording = detail::Handle<tofu_recording, detail::close_recording>;
+using RecordingReader = detail::Handle<tofu_recording_reader, tofu_recording_reader_close>;
+using Renderer = detail::Handle<tofu_renderer, tofu_renderer_destroy>;
 
 }  // namespace tofu
 

@@ -121,3 +121,60 @@ TEST(TofuHpp, ToolsAndPose) {
 }
 
 }  // namespace
+
+static_assert(!std::is_copy_constructible_v<tofu::Scene> && std::is_nothrow_move_constructible_v<tofu::Scene>);
+static_assert(!std::is_copy_constructible_v<tofu::Recording> && std::is_nothrow_move_constructible_v<tofu::Recording>);
+static_assert(!std::is_copy_constructible_v<tofu::Renderer> && std::is_nothrow_move_constructible_v<tofu::Renderer>);
+
+namespace {
+
+TEST(TofuHpp, AWorldAdoptsACHandleAndKnowsItsSprings) {
+  tofu::Mesh mesh = pair_mesh();
+  tofu_world* raw = nullptr;
+  const tofu_world_def d = bare();
+  ASSERT_EQ(tofu_world_create(mesh.get(), &d, &raw), TOFU_OK);
+  tofu::World w(raw);
+  EXPECT_EQ(w.get(), raw);
+  EXPECT_EQ(w.spring_count(), 1u);
+  EXPECT_EQ(w.spring_alive().size(), 1u);
+  tofu::World moved = std::move(w);
+  EXPECT_FALSE(w);
+  EXPECT_EQ(moved.get(), raw);
+}
+
+TEST(TofuHpp, SceneBuildsItsWorldAndRunsIt) {
+  if (tofu_scene_parse("{}", nullptr, nullptr) == TOFU_E_UNSUPPORTED) GTEST_SKIP() << "scenes not built";
+  const tofu::Scene scene = tofu::Scene::parse(R"({"object": {"spacing": 0.006}, "duration": 0.005})");
+  EXPECT_EQ(scene.info().ticks, 5u);
+  const tofu::Mesh mesh = scene.build_mesh();
+  tofu::World world = scene.create_world(mesh);
+  EXPECT_EQ(world.spring_count(), mesh.spring_count());
+  tofu_scene_run_def run = tofu_scene_run_def_default();
+  run.world = world.get();
+  run.no_outputs = 1;
+  EXPECT_EQ(scene.run(run).ticks, 5u);
+  EXPECT_EQ(world.report().tick, 5u);
+  try {
+    tofu::Scene::parse(R"({"tool": {"radius": -1}})");
+    FAIL() << "a negative radius parsed";
+  } catch (const tofu::Error& e) {
+    EXPECT_EQ(e.status(), TOFU_E_PARSE);
+    EXPECT_NE(std::string(e.what()).find("tool.radius"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TofuHpp, PlainOwnersFreeWhatTheyHold) {
+  tofu::Renderer empty;
+  EXPECT_FALSE(empty);
+  tofu_renderer* raw = nullptr;
+  if (tofu_renderer_create(nullptr, &raw) == TOFU_OK) {  // with OSMesa: the default picture
+    tofu::Renderer r(raw);
+    EXPECT_EQ(r.get(), raw);
+    tofu::Renderer moved = std::move(r);
+    EXPECT_FALSE(r);
+    EXPECT_EQ(moved.release(), raw);
+    tofu_renderer_destroy(raw);
+  }
+}
+
+}  // namespace

@@ -3,7 +3,7 @@
 # and checks the stub's sentence when it is not.
 add_executable(tofu_scene_tests test_abi_growth.cpp test_hdf5_isolation.cpp test_io.cpp test_recording_damage.cpp
   test_render.cpp test_scene.cpp test_scene_loop.cpp)
-target_link_libraries(tofu_scene_tests PRIVATE tofu::tofu GTest::gtest_main tofu_warnings)
+target_link_libraries(tofu_scene_tests PRIVATE tofu::cpp GTest::gtest_main tofu_warnings)
 target_compile_definitions(tofu_scene_tests PRIVATE
   TOFU_TEST_SCENES_DIR="${PROJECT_SOURCE_DIR}/examples/scenes"
   TOFU_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tofu.hpp"
 #include "tofu/tofu.h"
 #include "tofu/tofu_io.h"
 #include "tofu/tofu_render.h"
@@ -17,18 +18,10 @@
 
 namespace scene_test {
 
-struct MeshFree {
-  void operator()(tofu_mesh* m) const { tofu_mesh_destroy(m); }
-};
-struct WorldFree {
-  void operator()(tofu_world* w) const { tofu_world_destroy(w); }
-};
-struct SceneFree {
-  void operator()(tofu_scene* s) const { tofu_scene_destroy(s); }
-};
-using MeshPtr = std::unique_ptr<tofu_mesh, MeshFree>;
-using WorldPtr = std::unique_ptr<tofu_world, WorldFree>;
-using ScenePtr = std::unique_ptr<tofu_scene, SceneFree>;
+// The owners are tofu.hpp's.
+using MeshPtr = tofu::Mesh;
+using WorldPtr = tofu::World;
+using ScenePtr = tofu::Scene;
 
 // A fresh, empty folder under the build tree for one test.
 inline std::string work_dir(const std::string& name) {

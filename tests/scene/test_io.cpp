@@ -19,10 +19,7 @@ using namespace scene_test;
 
 #ifdef TOFU_TEST_HAVE_HDF5
 
-struct RecordingClose {
-  void operator()(tofu_recording_reader* r) const { tofu_recording_reader_close(r); }
-};
-using ReaderPtr = std::unique_ptr<tofu_recording_reader, RecordingClose>;
+using ReaderPtr = tofu::RecordingReader;
 
 ReaderPtr open_reader(const std::string& path) {
   tofu_recording_reader* r = nullptr;

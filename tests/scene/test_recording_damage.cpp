@@ -77,10 +77,7 @@ Chunk chunk_of(const std::string& path, const char* series, uint64_t frame) {
   return c;
 }
 
-struct ReaderClose {
-  void operator()(tofu_recording_reader* r) const { tofu_recording_reader_close(r); }
-};
-using ReaderPtr = std::unique_ptr<tofu_recording_reader, ReaderClose>;
+using ReaderPtr = tofu::RecordingReader;
 
 // The reader gives exactly frames [0, intact), bit for bit as written
 // (intact 0: as many as it says, at most `at_most`).

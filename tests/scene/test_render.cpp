@@ -12,10 +12,7 @@ using namespace scene_test;
 
 #ifdef TOFU_TEST_HAVE_OSMESA
 
-struct RendererFree {
-  void operator()(tofu_renderer* r) const { tofu_renderer_destroy(r); }
-};
-using RendererPtr = std::unique_ptr<tofu_renderer, RendererFree>;
+using RendererPtr = tofu::Renderer;
 
 // Flat, easy-to-tell colours: grey object, pure red fracture, black sky.
 tofu_render_def test_def() {

@@ -33,6 +33,7 @@
 #include <tuple>
 #include <vector>
 
+#include "tofu.hpp"
 #include "tofu/tofu.h"
 #include "../support/integrators.h"
 
@@ -43,14 +44,8 @@ const char* name(tofu_integrator i) { return tofu_test::integrator_name(i); }
 
 constexpr double kMaxDistance = 100;  // m from the origin
 
-struct MeshDel {
-  void operator()(tofu_mesh* m) const { tofu_mesh_destroy(m); }
-};
-struct WorldDel {
-  void operator()(tofu_world* w) const { tofu_world_destroy(w); }
-};
-using Mesh = std::unique_ptr<tofu_mesh, MeshDel>;
-using World = std::unique_ptr<tofu_world, WorldDel>;
+using Mesh = tofu::Mesh;  // the owners are tofu.hpp's
+using World = tofu::World;
 
 // ------------------------------------------------------------- the table
 
@@ -130,7 +125,7 @@ struct Probe {
       refused("tofu_world_create", s);
       return false;
     }
-    world.reset(w);
+    world = World(w);
     return check("after tofu_world_create");
   }
 

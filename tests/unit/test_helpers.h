@@ -1,4 +1,4 @@
-// Small RAII owners and builders shared by the unit tests.
+// Builders shared by the unit tests; the owners are tofu.hpp's.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -7,16 +7,11 @@
 #include <memory>
 #include <vector>
 
+#include "tofu.hpp"
 #include "tofu/tofu.h"
 
-struct MeshDeleter {
-  void operator()(tofu_mesh* m) const { tofu_mesh_destroy(m); }
-};
-struct WorldDeleter {
-  void operator()(tofu_world* w) const { tofu_world_destroy(w); }
-};
-using MeshPtr = std::unique_ptr<tofu_mesh, MeshDeleter>;
-using WorldPtr = std::unique_ptr<tofu_world, WorldDeleter>;
+using MeshPtr = tofu::Mesh;
+using WorldPtr = tofu::World;
 
 inline MeshPtr build_mesh(const tofu_mesh_def& def) {
   tofu_mesh* m = nullptr;

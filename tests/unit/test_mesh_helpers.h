@@ -10,14 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "tofu.hpp"
 #include "tofu/tofu.h"
 
 namespace mesh_test {
 
-struct Deleter {
-  void operator()(tofu_mesh* m) const { tofu_mesh_destroy(m); }
-};
-using Mesh = std::unique_ptr<tofu_mesh, Deleter>;
+using Mesh = tofu::Mesh;
 
 constexpr double kPi = 3.14159265358979323846;
 
