@@ -22,18 +22,18 @@ std::vector<unsigned char> g_pristine;
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  g_mesh = fuzz::make_small_mesh();
+  g_mesh = fuzz::make_small_mesh().release();  // for the whole process
   if (!g_mesh) fuzz::violated("cannot build the small mesh", tofu_last_error());
-  tofu_world* w = fuzz::make_small_world(g_mesh);
+  const tofu::World w = fuzz::make_small_world(g_mesh);
   if (!w) fuzz::violated("cannot make the small world", tofu_last_error());
-  g_pristine = snapshot(w);
-  tofu_world_destroy(w);
+  g_pristine = snapshot(w.get());
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = fuzz::write_input("checkpoint.h5", data, size);
-  tofu_world* w = fuzz::make_small_world(g_mesh);
+  const tofu::World owner = fuzz::make_small_world(g_mesh);
+  tofu_world* w = owner.get();
   FUZZ_CHECK(w != nullptr, "make_small_world");
   const tofu_status s = tofu_world_load(w, path.c_str());
   fuzz::check_status(s);
@@ -47,6 +47,5 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (t != TOFU_OK) break;
     }
   }
-  tofu_world_destroy(w);
   return 0;
 }

@@ -13,6 +13,7 @@
 #include <set>
 #include <string>
 
+#include "tofu.hpp"
 #include "tofu/tofu.h"
 
 namespace fuzz {
@@ -119,13 +120,13 @@ inline void tick_world(const tofu_mesh* m, uint32_t ticks) {
   const tofu_status s = tofu_world_create(m, &d, &w);
   check_status(s);
   if (s != TOFU_OK) return;
+  const tofu::World owner(w);
   for (uint32_t i = 0; i < ticks; ++i) {
     const tofu_status t = tofu_world_step(w, 1);
     check_status(t);
     check_report(w);
     if (t != TOFU_OK) break;
   }
-  tofu_world_destroy(w);
 }
 
 }  // namespace fuzz

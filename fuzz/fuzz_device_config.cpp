@@ -35,6 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     FUZZ_CHECK(dev == nullptr, "a failed open returned a device");
     return 0;
   }
+  const tofu::Device owner(dev);  // closed at the end: stopped, zero force first
   tofu_device_info info{};
   info.struct_size = sizeof info;
   FUZZ_CHECK(tofu_device_get_info(dev, &info) == TOFU_OK, "get_info failed");
@@ -63,6 +64,5 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                  "force over max_force sent to the device");
     }
   }
-  tofu_device_close(dev);
   return 0;
 }

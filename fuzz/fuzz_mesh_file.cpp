@@ -37,9 +37,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   s = tofu_mesh_build_from_file(path.c_str(), &def, &mesh);
   fuzz::check_status(s);
   if (s == TOFU_OK) {
+    const tofu::Mesh owner(mesh);
     fuzz::check_mesh(mesh);
     fuzz::tick_world(mesh, 3);
-    tofu_mesh_destroy(mesh);
   } else {
     FUZZ_CHECK(mesh == nullptr, "a failed build returned a mesh");
   }

@@ -33,8 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     FUZZ_CHECK(mesh == nullptr, "a failed call returned a mesh");
     return 0;
   }
+  const tofu::Mesh owner(mesh);
   fuzz::check_mesh(mesh);
   fuzz::tick_world(mesh, 3);
-  tofu_mesh_destroy(mesh);
   return 0;
 }

@@ -16,6 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     FUZZ_CHECK(r == nullptr, "a failed open returned a reader");
     return 0;
   }
+  const tofu::RecordingReader owner(r);
   tofu_recording_info info{};
   info.struct_size = sizeof info;
   FUZZ_CHECK(tofu_recording_get_info(r, &info) == TOFU_OK, "get_info failed");
@@ -39,6 +40,5 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (index >= info.frame_count) FUZZ_CHECK(fs == TOFU_E_INVALID_ARGUMENT, "a frame past the end was read");
     }
   }
-  tofu_recording_reader_close(r);
   return 0;
 }

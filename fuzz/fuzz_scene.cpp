@@ -15,6 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     FUZZ_CHECK(scene == nullptr, "a failed parse returned a scene");
     return 0;
   }
+  const tofu::Scene owner(scene);
   tofu_scene_info info{};
   info.struct_size = sizeof info;
   FUZZ_CHECK(tofu_scene_get_info(scene, &info) == TOFU_OK, "get_info failed");
@@ -30,6 +31,5 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       FUZZ_CHECK(fuzz::finite_n(q, 4), "non-finite scripted orientation");
     }
   }
-  tofu_scene_destroy(scene);
   return 0;
 }

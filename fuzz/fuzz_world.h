@@ -4,28 +4,28 @@
 // passes the mesh, def and tool checks and the fuzzer reaches the state.
 #pragma once
 
+#include "tofu.hpp"
 #include "tofu/tofu.h"
 
 namespace fuzz {
 
-inline tofu_mesh* make_small_mesh() {
+// Empty on failure (tofu_last_error() says why).
+inline tofu::Mesh make_small_mesh() {
   tofu_mesh_def d = tofu_mesh_def_default();
   d.size[0] = d.size[1] = d.size[2] = 0.01;
   tofu_mesh* m = nullptr;
-  if (tofu_mesh_build(&d, &m) != TOFU_OK) return nullptr;
-  return m;
+  if (tofu_mesh_build(&d, &m) != TOFU_OK) return {};
+  return tofu::Mesh(m);
 }
 
-inline tofu_world* make_small_world(const tofu_mesh* m) {
+inline tofu::World make_small_world(const tofu_mesh* m) {
   tofu_world_def d = tofu_world_def_paper();
-  tofu_world* w = nullptr;
-  if (tofu_world_create(m, &d, &w) != TOFU_OK) return nullptr;
+  tofu_world* raw = nullptr;
+  if (tofu_world_create(m, &d, &raw) != TOFU_OK) return {};
+  tofu::World w(raw);
   const tofu_tool_def stick = tofu_tool_round_stick();
   const double top[3] = {0, 0.0101, 0};
-  if (tofu_world_set_tool(w, &stick) != TOFU_OK || tofu_world_set_tool_pose(w, top, nullptr) != TOFU_OK) {
-    tofu_world_destroy(w);
-    return nullptr;
-  }
+  if (tofu_world_set_tool(raw, &stick) != TOFU_OK || tofu_world_set_tool_pose(raw, top, nullptr) != TOFU_OK) return {};
   return w;
 }
 

@@ -43,9 +43,11 @@ int main(int argc, char** argv) {
   const std::string dir = argv[1];
   for (const char* sub : {"", "/checkpoint", "/recording", "/tets"}) mkdir((dir + sub).c_str(), 0755);
 
-  tofu_mesh* mesh = fuzz::make_small_mesh();
+  const tofu::Mesh mesh_owner = fuzz::make_small_mesh();
+  const tofu_mesh* mesh = mesh_owner.get();
   if (!mesh) return fail("small mesh");
-  tofu_world* w = fuzz::make_small_world(mesh);
+  tofu::World world = fuzz::make_small_world(mesh);
+  tofu_world* w = world.get();
   if (!w) return fail("small world");
   if (tofu_world_save(w, (dir + "/checkpoint/fresh.h5").c_str()) != TOFU_OK) return fail("save fresh");
 
@@ -66,7 +68,7 @@ int main(int argc, char** argv) {
   }
   if (tofu_recording_close(rec) != TOFU_OK) return fail("close recording");
   if (tofu_world_save(w, (dir + "/checkpoint/pressed.h5").c_str()) != TOFU_OK) return fail("save pressed");
-  tofu_world_destroy(w);
+  world = tofu::World();  // before its mesh
 
   tofu_mesh_info info{};
   info.struct_size = sizeof info;
@@ -74,7 +76,6 @@ int main(int argc, char** argv) {
   if (info.node_count < 65536 && info.tet_count < 65536)
     write_tets(dir + "/tets/small_cube.bin", tofu_mesh_rest_positions(mesh), info.node_count, tofu_mesh_tets(mesh),
                info.tet_count);
-  tofu_mesh_destroy(mesh);
   // One tet, and a unit cube in five (positively oriented).
   const double one[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
   const uint32_t one_t[] = {0, 1, 2, 3};
