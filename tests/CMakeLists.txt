@@ -29,26 +29,6 @@ target_link_libraries(tofu_unit_tests PRIVATE tofu::cpp GTest::gtest_main Eigen3
 target_compile_definitions(tofu_unit_tests PRIVATE TOFU_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(tofu_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-# Plain C99 against the public header.
-add_executable(tofu_c99_test c99/test_c_api.c)
-set_target_properties(tofu_c99_test PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(tofu_c99_test PRIVATE -Wall -Wextra -Werror -pedantic)
-target_link_libraries(tofu_c99_test PRIVATE tofu::tofu m)
-add_test(NAME c99_api COMMAND tofu_c99_test)
-
-# The AVX2 and scalar paths of the tick give the same bits, and so do the
-# carried and the fresh spring forces: both switched by test hooks.
-if(TOFU_TEST_HOOKS)
-  add_executable(tofu_state_hash c99/state_hash.c)
-  target_link_libraries(tofu_state_hash PRIVATE tofu::tofu)
-  add_test(NAME simd_matches_scalar
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tofu_state_hash> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_simd.cmake)
-  add_test(NAME simd_matches_scalar_solid
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tofu_state_hash> -DMODEL=solid -P ${CMAKE_CURRENT_SOURCE_DIR}/check_simd.cmake)
-else()
-  message(STATUS "simd_matches_scalar skipped: TOFU_TEST_HOOKS is off")
-endif()
-
 # The capacity sweep's own logic, never its timings: at an unreachable rate
 # it goes on two boxes past the first miss and reports that none held; at
 # rate 0 every box holds; the solid model is swept by --model solid.
@@ -81,8 +61,13 @@ add_subdirectory(device)
 # The bindings' tests: the C++ header; the C# one lives in bindings/swig.
 add_subdirectory(cpp)
 
-# Scenes, tofu-run, recordings, checkpoints and pictures.
+# Scenes and tofu-run; recordings and checkpoints; pictures.
 add_subdirectory(scene)
+add_subdirectory(io)
+add_subdirectory(render)
+
+# The public headers from plain C99.
+add_subdirectory(c99)
 
 # The bad input catalogue: one malformed input per class.
 add_subdirectory(bad_inputs)

@@ -41,11 +41,3 @@ endforeach()
 gtest_discover_tests(tofu_device_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 120 ENVIRONMENT "TOFU_PLUGIN_PATH=${TOFU_TEST_PLUGIN_PATH}")
 
-# The device headers from plain C99.
-add_executable(tofu_device_c99_test c99_device.c)
-set_target_properties(tofu_device_c99_test PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(tofu_device_c99_test PRIVATE -Wall -Wextra -Werror -pedantic)
-target_link_libraries(tofu_device_c99_test PRIVATE tofu::tofu)
-add_dependencies(tofu_device_c99_test tofu_device_simulated)
-add_test(NAME device_c99_api COMMAND tofu_device_c99_test)
-set_tests_properties(device_c99_api PROPERTIES ENVIRONMENT "TOFU_PLUGIN_PATH=${TOFU_TEST_PLUGIN_PATH}")

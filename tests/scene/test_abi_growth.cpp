@@ -15,7 +15,7 @@
 #include <fstream>
 #include <functional>
 
-#include "scene_test_helpers.h"
+#include "../support/scene_test_helpers.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "scene_test_helpers.h"
+#include "../support/scene_test_helpers.h"
 
 namespace {
 

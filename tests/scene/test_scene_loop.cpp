@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "scene_test_helpers.h"
+#include "../support/scene_test_helpers.h"
 
 namespace {
 

@@ -1,4 +1,5 @@
-// Shared helpers of the scene, io and render tests.
+// Shared helpers of the scene, io and render tests (tests/scene, tests/io,
+// tests/render).
 #pragma once
 
 #include <gtest/gtest.h>

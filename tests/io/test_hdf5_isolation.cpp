@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "scene_test_helpers.h"
+#include "../support/scene_test_helpers.h"
 
 namespace {
 

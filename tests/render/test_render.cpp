@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "scene_test_helpers.h"
+#include "../support/scene_test_helpers.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "scene_test_helpers.h"
+#include "../support/scene_test_helpers.h"
 
 #ifdef TOFU_TEST_HAVE_HDF5
 #include <hdf5.h>

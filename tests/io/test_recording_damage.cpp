@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "scene_test_helpers.h"
+#include "../support/scene_test_helpers.h"
 
 #ifdef TOFU_TEST_HAVE_HDF5
 #include <hdf5.h>
