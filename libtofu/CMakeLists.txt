@@ -92,7 +92,8 @@ endif()
 target_include_directories(tofu
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+          ${PROJECT_SOURCE_DIR}/bindings/cpp)  # tofu.hpp's RAII owners: scene/ holds the public ABI's handles in them
 target_link_libraries(tofu PRIVATE Eigen3::Eigen Threads::Threads tofu_warnings ${CMAKE_DL_LIBS})
 # Keep the C++ runtime's and Eigen's symbols out of the ABI.
 target_link_options(tofu PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined"

@@ -18,6 +18,7 @@
 
 #include "core/abi.h"
 #include "core/error.h"
+#include "tofu.hpp"
 #include "scene/gif.h"
 #include "scene/scene.h"
 #include "tofu/tofu_device.h"
@@ -27,21 +28,6 @@
 namespace tofu::scene {
 namespace {
 
-struct MeshFree {
-  void operator()(tofu_mesh* m) const { tofu_mesh_destroy(m); }
-};
-struct WorldFree {
-  void operator()(tofu_world* w) const { tofu_world_destroy(w); }
-};
-struct DeviceFree {
-  void operator()(tofu_device* d) const { tofu_device_close(d); }
-};
-struct RecordingFree {
-  void operator()(tofu_recording* r) const { tofu_recording_close(r); }
-};
-struct RendererFree {
-  void operator()(tofu_renderer* r) const { tofu_renderer_destroy(r); }
-};
 struct FileClose {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
@@ -54,11 +40,11 @@ tofu_status context(tofu_status s, const char* what) {
 }
 
 // The scene's world on `mesh` with the scene's tool set (not yet placed).
-tofu_status new_world(const tofu_scene& s, const tofu_mesh* mesh, std::unique_ptr<tofu_world, WorldFree>& out) {
+tofu_status new_world(const tofu_scene& s, const tofu_mesh* mesh, tofu::World& out) {
   tofu_world* w = nullptr;
   tofu_status st = tofu_world_create(mesh, &s.world, &w);
   if (st != TOFU_OK) return context(st, "simulation");
-  out.reset(w);
+  out = tofu::World(w);
   if (s.has_tool && (st = tofu_world_set_tool(w, &s.tool)) != TOFU_OK) return context(st, "tool");
   return TOFU_OK;
 }
@@ -114,7 +100,7 @@ class Run {
     } else {
       tofu_mesh* m = nullptr;
       if ((st = build_mesh(s_, &m)) != TOFU_OK) return st;
-      mesh_.reset(m);
+      mesh_ = tofu::Mesh(m);
       if ((st = new_world(s_, mesh_.get(), owned_world_)) != TOFU_OK) return st;
       world_ = owned_world_.get();
     }
@@ -134,7 +120,7 @@ class Run {
         tofu_device* d = nullptr;
         if ((st = tofu_device_open(s_.device_plugin.c_str(), s_.device_config.c_str(), &d)) != TOFU_OK)
           return context(st, "motion.plugin");
-        device_.reset(d);
+        device_ = tofu::Device(d);
         if ((st = tofu_device_start(device_.get())) != TOFU_OK) return context(st, "motion: device start");
         tofu_device_state ds{};
         ds.struct_size = sizeof ds;
@@ -172,7 +158,7 @@ class Run {
       st = tofu_recording_create(f.c_str(), world_, &rd, &r);
       if (st == TOFU_E_UNSUPPORTED && def_.skip_unsupported_outputs) sum_.recording_skipped = 1;
       else if (st != TOFU_OK) return context(st, "outputs.recording");
-      recording_.reset(r);
+      recording_ = tofu::Recording(r);
       if (r && (st = tofu_recording_set_text(r, "scene_json", s_.json_text.c_str())) != TOFU_OK)
         return context(st, "outputs.recording");
     }
@@ -183,7 +169,7 @@ class Run {
       else if (st != TOFU_OK) return context(st, "outputs.pictures");
     }
     if (renderer) {
-      renderer_.reset(renderer);
+      renderer_ = tofu::Renderer(renderer);
       if ((st = make_parent(out_path(s_.pictures.prefix) + "_")) != TOFU_OK) return context(st, "outputs.pictures");
       if (s_.pictures.first) picture_times_.push_back(0.0);
       for (double t : s_.pictures.times)
@@ -199,7 +185,7 @@ class Run {
       if (st == TOFU_E_UNSUPPORTED && def_.skip_unsupported_outputs) sum_.pictures_skipped = 1;
       else if (st != TOFU_OK) return context(st, "outputs.movie");
       if (mr) {
-        movie_renderer_.reset(mr);
+        movie_renderer_ = tofu::Renderer(mr);
         const std::string f = out_path(s_.movie.file);
         if ((st = make_parent(f)) != TOFU_OK) return context(st, "outputs.movie");
         movie_ = std::make_unique<GifWriter>();
@@ -467,15 +453,16 @@ class Run {
   const tofu_scene& s_;
   const tofu_scene_run_def& def_;
   tofu_scene_summary& sum_;
-  std::unique_ptr<tofu_mesh, MeshFree> mesh_;
-  std::unique_ptr<tofu_world, WorldFree> owned_world_;  // destroyed before the mesh
+  // The owners are tofu.hpp's, over the public ABI like the rest of this file.
+  tofu::Mesh mesh_;
+  tofu::World owned_world_;  // destroyed before the mesh
   tofu_world* world_ = nullptr;  // owned_world_, or the caller's run_def.world
   uint64_t stopped_at_ = 0;
-  std::unique_ptr<tofu_device, DeviceFree> device_;
-  std::unique_ptr<tofu_recording, RecordingFree> recording_;
-  std::unique_ptr<tofu_renderer, RendererFree> renderer_;
+  tofu::Device device_;
+  tofu::Recording recording_;
+  tofu::Renderer renderer_;
   std::unique_ptr<std::FILE, FileClose> csv_;
-  std::unique_ptr<tofu_renderer, RendererFree> movie_renderer_;
+  tofu::Renderer movie_renderer_;
   std::unique_ptr<GifWriter> movie_;
   double last_movie_time_ = -1;
   bool have_device_pose_ = false;
@@ -512,7 +499,7 @@ extern "C" tofu_status tofu_scene_create_world(const tofu_scene* scene, const to
   if (!scene) return fail(TOFU_E_INVALID_ARGUMENT, "scene is NULL");
   if (!mesh) return fail(TOFU_E_INVALID_ARGUMENT, "mesh is NULL: build it with tofu_scene_build_mesh");
   TOFU_GUARD_BEGIN
-  std::unique_ptr<tofu_world, tofu::scene::WorldFree> w;
+  tofu::World w;
   if (tofu_status st = tofu::scene::new_world(*scene, mesh, w); st != TOFU_OK) return st;
   if (tofu_status st = tofu::scene::place_tool(*scene, w.get()); st != TOFU_OK) return st;
   *out = w.release();
