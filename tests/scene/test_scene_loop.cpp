@@ -44,6 +44,14 @@ tofu_status remember(void* user, tofu_world* w, const tofu_step_report* r) {
   return seen->reports.size() == seen->stop_at ? seen->stop_with : TOFU_OK;
 }
 
+// A run def whose on_tick keeps what it sees in `seen`.
+tofu_scene_run_def seen_by(Seen& seen) {
+  tofu_scene_run_def run = tofu_scene_run_def_default();
+  run.on_tick = remember;
+  run.user = &seen;
+  return run;
+}
+
 tofu_scene_summary summary() {
   tofu_scene_summary s{};
   s.struct_size = sizeof s;
@@ -54,9 +62,7 @@ TEST(SceneLoop, OnTickSeesEveryTickWithItsReport) {
   if (!scene_built()) GTEST_SKIP() << "scenes not built";
   ScenePtr s = parse(kPress);
   Seen seen;
-  tofu_scene_run_def run = tofu_scene_run_def_default();
-  run.on_tick = remember;
-  run.user = &seen;
+  const tofu_scene_run_def run = seen_by(seen);
   tofu_scene_summary sum = summary();
   ASSERT_EQ(tofu_scene_run(s.get(), &run, &sum), TOFU_OK) << tofu_last_error();
   ASSERT_EQ(seen.reports.size(), 400u);  // 2 cm at 5 cm/s, 1 ms ticks
@@ -81,10 +87,8 @@ TEST(SceneLoop, OnTickStopsTheRunWithItsStatusAndTheOutputsAreWritten) {
   const std::string dir = work_dir("scene_loop_stop");
   Seen seen;
   seen.stop_at = 7;
-  tofu_scene_run_def run = tofu_scene_run_def_default();
+  tofu_scene_run_def run = seen_by(seen);
   run.output_directory = dir.c_str();
-  run.on_tick = remember;
-  run.user = &seen;
   tofu_scene_summary sum = summary();
   EXPECT_EQ(tofu_scene_run(s.get(), &run, &sum), TOFU_E_CANCELLED);
   EXPECT_NE(std::string(tofu_last_error()).find("stopped by on_tick at tick 7"), std::string::npos)
@@ -100,9 +104,7 @@ TEST(SceneLoop, TheCallersWorldFromCreateWorldTicksAsTheRunsOwn) {
   if (!scene_built()) GTEST_SKIP() << "scenes not built";
   ScenePtr s = parse(kPress);
   Seen own;
-  tofu_scene_run_def run = tofu_scene_run_def_default();
-  run.on_tick = remember;
-  run.user = &own;
+  tofu_scene_run_def run = seen_by(own);
   tofu_scene_summary own_sum = summary();
   ASSERT_EQ(tofu_scene_run(s.get(), &run, &own_sum), TOFU_OK) << tofu_last_error();
 

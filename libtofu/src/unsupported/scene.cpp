@@ -8,23 +8,23 @@ tofu_status unsupported() {
   return tofu::fail(TOFU_E_UNSUPPORTED, "scene files are not built into this libtofu: install "
                                         "nlohmann-json3-dev and build with -DTOFU_WITH_SCENE=ON");
 }
+// An entry point that makes something: *out = NULL, then the sentence.
+template <class T>
+tofu_status makes_nothing(T** out) {
+  if (out) *out = nullptr;
+  return unsupported();
+}
 }  // namespace
 
-extern "C" tofu_status tofu_scene_load(const char*, tofu_scene** out) {
-  if (out) *out = nullptr;
-  return unsupported();
-}
+extern "C" tofu_status tofu_scene_load(const char*, tofu_scene** out) { return makes_nothing(out); }
 extern "C" tofu_status tofu_scene_parse(const char*, const char*, tofu_scene** out) {
-  if (out) *out = nullptr;
-  return unsupported();
+  return makes_nothing(out);
 }
 extern "C" tofu_status tofu_scene_load_with(const char*, const char* const*, size_t, tofu_scene** out) {
-  if (out) *out = nullptr;
-  return unsupported();
+  return makes_nothing(out);
 }
 extern "C" tofu_status tofu_scene_parse_with(const char*, const char*, const char* const*, size_t, tofu_scene** out) {
-  if (out) *out = nullptr;
-  return unsupported();
+  return makes_nothing(out);
 }
 extern "C" void tofu_scene_destroy(tofu_scene*) {}
 extern "C" const char* tofu_scene_default_json(void) { return ""; }
@@ -40,10 +40,8 @@ extern "C" tofu_status tofu_scene_run(const tofu_scene*, const tofu_scene_run_de
   return unsupported();
 }
 extern "C" tofu_status tofu_scene_build_mesh(const tofu_scene*, tofu_mesh** out) {
-  if (out) *out = nullptr;
-  return unsupported();
+  return makes_nothing(out);
 }
 extern "C" tofu_status tofu_scene_create_world(const tofu_scene*, const tofu_mesh*, tofu_world** out) {
-  if (out) *out = nullptr;
-  return unsupported();
+  return makes_nothing(out);
 }
