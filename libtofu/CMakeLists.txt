@@ -85,7 +85,9 @@ target_compile_options(tofu PRIVATE -fno-math-errno -ffp-contract=off)
 # AVX2 (AVX-512F) (sim/simd.h).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(src/sim/spring_pass_avx2.cpp src/sim/integrate_exponential_avx2.cpp
-                              src/sim/solid_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+                              PROPERTIES COMPILE_OPTIONS "-mavx2")
+  # The solid's law fuses its multiply-adds (sim/solid_law.h): AVX2 with FMA.
+  set_source_files_properties(src/sim/solid_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   # GCC 12 warns inside its own _mm512_insertf64x4 (the undefined upper half it starts from).
   set_source_files_properties(src/sim/solid_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-Wno-maybe-uninitialized")
 endif()

@@ -1,7 +1,7 @@
 // Which vector code the tick may use on this CPU (checked once). Each
 // vector loop is the same template as its scalar loop (sim/wide.h), with the
-// same operations in the same order (no fused multiply-add), so the two give
-// the same bits; in a build with TOFU_TEST_HOOKS, TOFU_NO_SIMD=1 in the
+// same operations in the same order (fused multiply-adds only where a law
+// asks for them, the same in every instance), so the two give the same bits; in a build with TOFU_TEST_HOOKS, TOFU_NO_SIMD=1 in the
 // environment forces the scalar loops and TOFU_NO_AVX512=1 the AVX2 ones
 // (tests/check_simd.cmake).
 #pragma once
@@ -42,6 +42,15 @@ inline bool use_avx512() {
 #else
   static const bool use = use_avx2() && __builtin_cpu_supports("avx512f");
 #endif
+  return use;
+}
+
+// True when AVX2 is used and the CPU has FMA too: the solid model's AVX2
+// element pass, whose law fuses its multiply-adds (a CPU with AVX2 but no
+// FMA runs the scalar loop, std::fma, for the same bits). The same rule for
+// its callers as use_avx2's.
+inline bool use_avx2_fma() {
+  static const bool use = use_avx2() && __builtin_cpu_supports("fma");
   return use;
 }
 

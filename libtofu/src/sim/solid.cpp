@@ -44,7 +44,7 @@ void pass_tets(SolidPass& p, size_t first, size_t last) {
   size_t done = first;
 #if defined(TOFU_HAVE_AVX2_KERNEL)
   if (use_avx512()) done = solid_pass_avx512(p, done, last);
-  if (use_avx2()) done = solid_pass_avx2(p, done, last);
+  if (use_avx2_fma()) done = solid_pass_avx2(p, done, last);
 #endif
   solid_pass_scalar(p, done, last);
 }

@@ -1,9 +1,9 @@
 // The solid model's element pass four tets at a time, for CPUs with AVX2
-// (sim/solid_pass_wide.h). This unit alone is compiled with -mavx2
-// (libtofu/CMakeLists.txt); it runs only when the CPU has AVX2.
+// (sim/solid_pass_wide.h). This unit alone is compiled with -mavx2 -mfma
+// (libtofu/CMakeLists.txt); it runs only when the CPU has both.
 #include "sim/solid.h"
 
-#if defined(__AVX2__)
+#if defined(__AVX2__) && defined(__FMA__)
 #include "sim/solid_pass_wide.h"
 
 namespace tofu {

@@ -1,16 +1,24 @@
 // The solid model's element law (sim/solid.h), written once over a number
 // type T: double for one tet at a time (solid.cpp), or a pack of four or
 // eight doubles for as many tets at once (sim/solid_pass_wide.h, sim/wide.h).
-// Every instance does the same IEEE operations in the same order (no fused
-// multiply-add: -ffp-contract=off), so they give the same bits by
-// construction.
+// Every instance does the same IEEE operations in the same order, its
+// multiply-adds fused where the law says so (mul_add, sim/wide.h: one
+// rounding in every instance), so they give the same bits by construction.
 //
 // Internal linkage: no instance compiled for one instruction set can stand
 // in for another's at link time.
 #pragma once
 
+#include "sim/wide.h"
+
 namespace tofu {
 namespace {
+
+// a0 b0 + a1 b1 + a2 b2, the products summed into with fused multiply-adds.
+template <class T>
+inline T dot3(T a0, T b0, T a1, T b1, T a2, T b2) {
+  return mul_add(a2, b2, mul_add(a1, b1, a0 * b0));
+}
 
 template <class T>
 struct TetLaw {
@@ -51,11 +59,11 @@ T tet_law(const T x[4][3], const T v[4][3], const T R[kRestEntries], T V, const 
   if (elastic) {
     for (int j = 0; j < 3; ++j) {
       const int a = (j + 1) % 3, b = (j + 2) % 3;
-      C[j][0] = d[a][1] * d[b][2] - d[a][2] * d[b][1];
-      C[j][1] = d[a][2] * d[b][0] - d[a][0] * d[b][2];
-      C[j][2] = d[a][0] * d[b][1] - d[a][1] * d[b][0];
+      C[j][0] = neg_mul_add(d[a][2], d[b][1], d[a][1] * d[b][2]);
+      C[j][1] = neg_mul_add(d[a][0], d[b][2], d[a][2] * d[b][0]);
+      C[j][2] = neg_mul_add(d[a][1], d[b][0], d[a][0] * d[b][1]);
     }
-    const T J = ((d[0][0] * C[0][0] + d[0][1] * C[0][1]) + d[0][2] * C[0][2]) * R[6];
+    const T J = dot3(d[0][0], C[0][0], d[0][1], C[0][1], d[0][2], C[0][2]) * R[6];
     const T stretch = J - one;
     p6 = (law.lambda * stretch - law.mu) * sixth;
     for (int a = 0; a < 3; ++a)
@@ -64,7 +72,7 @@ T tet_law(const T x[4][3], const T v[4][3], const T R[kRestEntries], T V, const 
       // I_C = tr(F^T F) = tr(D_s^T D_s M)
       T ic = zero;
       for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) ic = ic + ((d[a][0] * d[b][0] + d[a][1] * d[b][1]) + d[a][2] * d[b][2]) * M[a][b];
+        for (int b = 0; b < 3; ++b) ic = mul_add(dot3(d[a][0], d[b][0], d[a][1], d[b][1], d[a][2], d[b][2]), M[a][b], ic);
       energy = V * ((half * law.mu * (ic - three) - law.mu * stretch) + half * law.lambda * stretch * stretch);
     }
   } else {
@@ -78,25 +86,24 @@ T tet_law(const T x[4][3], const T v[4][3], const T R[kRestEntries], T V, const 
     T G[3][3];  // symmetric
     for (int a = 0; a < 3; ++a)
       for (int b = a; b < 3; ++b) {
-        const T de = (d[a][0] * e[b][0] + d[a][1] * e[b][1]) + d[a][2] * e[b][2];
-        const T ed = (e[a][0] * d[b][0] + e[a][1] * d[b][1]) + e[a][2] * d[b][2];
+        const T de = dot3(d[a][0], e[b][0], d[a][1], e[b][1], d[a][2], e[b][2]);
+        const T ed = dot3(e[a][0], d[b][0], e[a][1], d[b][1], e[a][2], d[b][2]);
         G[a][b] = G[b][a] = de + ed;
       }
     T MG[3][3];
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) MG[a][b] = (M[a][0] * G[0][b] + M[a][1] * G[1][b]) + M[a][2] * G[2][b];
+      for (int b = 0; b < 3; ++b) MG[a][b] = dot3(M[a][0], G[0][b], M[a][1], G[1][b], M[a][2], G[2][b]);
     for (int a = 0; a < 3; ++a)
       for (int b = a; b < 3; ++b) {
-        const T q = law.eta * ((MG[a][0] * M[0][b] + MG[a][1] * M[1][b]) + MG[a][2] * M[2][b]);
-        K[a][b] = K[a][b] + q;
+        K[a][b] = mul_add(law.eta, dot3(MG[a][0], M[0][b], MG[a][1], M[1][b], MG[a][2], M[2][b]), K[a][b]);
         if (b != a) K[b][a] = K[a][b];
       }
   }
   const T minus_v = zero - V;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      const T y = (d[0][i] * K[0][j] + d[1][i] * K[1][j]) + d[2][i] * K[2][j];  // (D_s K)[i][j]
-      f[j + 1][i] = elastic ? minus_v * y - p6 * C[j][i] : minus_v * y;
+      const T y = dot3(d[0][i], K[0][j], d[1][i], K[1][j], d[2][i], K[2][j]);  // (D_s K)[i][j]
+      f[j + 1][i] = elastic ? neg_mul_add(p6, C[j][i], minus_v * y) : minus_v * y;
     }
     f[0][i] = zero - ((f[1][i] + f[2][i]) + f[3][i]);
   }

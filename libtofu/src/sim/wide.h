@@ -5,8 +5,10 @@
 // integrate_exponential_avx2.cpp); Wide8, eight doubles in an AVX-512
 // register, only in the unit compiled with -mavx512f (solid_avx512.cpp,
 // the solid model's element pass, sim/solid_pass_wide.h). Every operation is the same IEEE
-// operation lane by lane (no fused multiply-add: -ffp-contract=off), so a
-// law or a pass gives the same bits on either.
+// operation lane by lane, so a law or a pass gives the same bits on either.
+// The compiler fuses nothing (-ffp-contract=off); a law that wants a fused
+// multiply-add says so with mul_add (one rounding: std::fma, correctly
+// rounded in every libm, or the vector fmadd, so the same bits again).
 //
 // Pack<T> holds what a pass over records needs besides the arithmetic:
 // loads, a compare, a mask, and the pieces across a row. A row is one
@@ -37,6 +39,9 @@ inline Triple operator-(Triple a, Triple b) { return {a.x - b.x, a.y - b.y, a.z 
 inline double sqrt_of(double x) { return std::sqrt(x); }
 // x > floor ? x : floor, as the vector max is, so a NaN goes the same way.
 inline double max_of(double x, double floor) { return x > floor ? x : floor; }
+// a b + c and c - a b, each rounded once.
+inline double mul_add(double a, double b, double c) { return std::fma(a, b, c); }
+inline double neg_mul_add(double a, double b, double c) { return std::fma(-a, b, c); }
 
 template <class T>
 struct Pack;
@@ -80,6 +85,10 @@ inline Wide4 operator*(Wide4 a, Wide4 b) { return _mm256_mul_pd(a.v, b.v); }
 inline Wide4 operator/(Wide4 a, Wide4 b) { return _mm256_div_pd(a.v, b.v); }
 inline Wide4 sqrt_of(Wide4 x) { return _mm256_sqrt_pd(x.v); }
 inline Wide4 max_of(Wide4 x, Wide4 floor) { return _mm256_max_pd(x.v, floor.v); }
+#if defined(__FMA__)  // the units built with -mfma (solid_avx2.cpp), run only where the CPU has it
+inline Wide4 mul_add(Wide4 a, Wide4 b, Wide4 c) { return _mm256_fmadd_pd(a.v, b.v, c.v); }
+inline Wide4 neg_mul_add(Wide4 a, Wide4 b, Wide4 c) { return _mm256_fnmadd_pd(a.v, b.v, c.v); }
+#endif
 
 template <>
 struct Pack<Wide4> {
@@ -160,6 +169,8 @@ struct Wide8 {
 inline Wide8 operator+(Wide8 a, Wide8 b) { return _mm512_add_pd(a.v, b.v); }
 inline Wide8 operator-(Wide8 a, Wide8 b) { return _mm512_sub_pd(a.v, b.v); }
 inline Wide8 operator*(Wide8 a, Wide8 b) { return _mm512_mul_pd(a.v, b.v); }
+inline Wide8 mul_add(Wide8 a, Wide8 b, Wide8 c) { return _mm512_fmadd_pd(a.v, b.v, c.v); }
+inline Wide8 neg_mul_add(Wide8 a, Wide8 b, Wide8 c) { return _mm512_fnmadd_pd(a.v, b.v, c.v); }
 
 inline Wide8 join(Wide4 low, Wide4 high) { return _mm512_insertf64x4(_mm512_zextpd256_pd512(low.v), high.v, 1); }
 
