@@ -23,18 +23,18 @@ void solid_pass_scalar(SolidPass& p, size_t first, size_t last) {
   const TetLaw<double> law{p.mu, p.lambda, p.eta};
   for (size_t t = first; t < last; ++t) {
     if (!p.intact[t]) continue;
-    const uint32_t* n = p.tets + 4 * t;
+    const uint32_t* n = p.corners + 4 * t;
     double x[4][3], v[4][3], R[kRestEntries], f[4][3];
     for (int c = 0; c < 4; ++c)
       for (int i = 0; i < 3; ++i) {
-        x[c][i] = p.x[3 * size_t(n[c]) + i];
-        v[c][i] = p.viscous ? p.v[3 * size_t(n[c]) + i] : 0.0;
+        x[c][i] = p.x[n[c] + i];
+        v[c][i] = p.viscous ? p.v[n[c] + i] : 0.0;
       }
     const double* r = p.rest_shape + 4 * kRestEntries * (t / 4) + t % 4;
     for (int k = 0; k < kRestEntries; ++k) R[k] = r[4 * k];
     p.energy += tet_law(x, v, R, p.rest_volume[t], law, p.elastic, p.energy_wanted, p.viscous, f);
     for (int c = 0; c < 4; ++c)
-      for (int i = 0; i < 3; ++i) p.out[3 * size_t(n[c]) + i] += f[c][i];
+      for (int i = 0; i < 3; ++i) p.out[n[c] + i] += f[c][i];
   }
 }
 
@@ -99,7 +99,7 @@ double accumulate(const tofu_world& w, const double* x, const double* v, bool el
   const SolidState& s = *w.solid;
   if (!intact_current)
     for (size_t t = 0; t < mesh.tet_count(); ++t) s.intact[t] = intact(mesh, w.spring_alive.data(), t);
-  const SolidPass base{mesh.tets.data(), s.intact.data(), s.rest_shape.data(),
+  const SolidPass base{s.corners.data(), s.intact.data(), s.rest_shape.data(),
                        s.rest_volume.data(), x, v, out, s.law.mu, s.law.lambda, s.law.eta, elastic, elastic && energy,
                        v != nullptr && s.law.eta > 0};
   double total = 0;
@@ -158,7 +158,7 @@ size_t SolidState::memory_bytes() const {
   return sizeof(SolidState) +
          (rest_shape.capacity() + rest_volume.capacity() + force.capacity() + stretch_limit2.capacity() +
           crush_limit2.capacity()) * sizeof(double) +
-         (spring_tet_offset.capacity() + spring_tets.capacity() + residual.capacity()) * sizeof(uint32_t) +
+         (corners.capacity() + spring_tet_offset.capacity() + spring_tets.capacity() + residual.capacity()) * sizeof(uint32_t) +
          is_residual.capacity() + intact.capacity() +
          chunks.capacity() * sizeof(SolidChunk) + chunk_sums.capacity() * sizeof(double);
 }
@@ -170,6 +170,8 @@ void create_solid(tofu_world& w) {
   const size_t tets = mesh.tet_count();
   s->rest_shape.assign(4 * kRestEntries * ((tets + 3) / 4), 0.0);
   s->rest_volume.resize(tets);
+  s->corners.resize(4 * tets);
+  for (size_t k = 0; k < 4 * tets; ++k) s->corners[k] = 3 * mesh.tets[k];
   const double* x = mesh.rest_positions.data();
   for (size_t t = 0; t < tets; ++t) {
     const uint32_t* n = &mesh.tets[4 * t];

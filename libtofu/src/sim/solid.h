@@ -50,7 +50,7 @@ SolidLaw solid_law(const tofu_material& m);
 // One pass of the element law over tets [first, last): what it reads and
 // writes (solid.cpp, and its vector loop in solid_avx2.cpp).
 struct SolidPass {
-  const uint32_t* tets;         // 4 per tet
+  const uint32_t* corners;      // 4 per tet (SolidState::corners)
   const uint8_t* intact;        // per tet (SolidState::intact)
   const double* rest_shape;     // SolidState::rest_shape
   const double* rest_volume;
@@ -91,6 +91,10 @@ struct SolidState {
   // tet.
   std::vector<double> rest_shape;
   std::vector<double> rest_volume;   // per tet, m^3
+  // Per tet, its four nodes as where their coordinates start (3 x node), so
+  // a pass addresses a corner's x, v and force without a multiply (3 x
+  // node fits: meshes stay far below 2^32 / 3 nodes, kMaxLatticeNodes).
+  std::vector<uint32_t> corners;
   // Per tet: 1 while its six edges are alive (tet_intact), padded with 0
   // to a whole pack of eight. Derived from spring_alive: every element pass
   // remakes it first but the substeps', which follow a pass within the same

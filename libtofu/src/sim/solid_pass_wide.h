@@ -27,14 +27,14 @@ size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
     bool any = false;
     for (int j = 0; j < L; ++j) any |= intact[j] != 0;
     if (!any) continue;
-    const uint32_t* n = p.tets + 4 * t;  // n[4 j + c]: node c of tet t + j
+    const uint32_t* n = p.corners + 4 * t;  // n[4 j + c]: corner c of tet t + j
     W x[4][3], v[4][3], R[kRestEntries], f[4][3];
     for (int c = 0; c < 4; ++c) {
       const double* at[L];
-      for (int j = 0; j < L; ++j) at[j] = p.x + 3 * size_t(n[4 * j + c]);
+      for (int j = 0; j < L; ++j) at[j] = p.x + n[4 * j + c];
       load_points(at, x[c]);
       if (p.viscous) {
-        for (int j = 0; j < L; ++j) at[j] = p.v + 3 * size_t(n[4 * j + c]);
+        for (int j = 0; j < L; ++j) at[j] = p.v + n[4 * j + c];
         load_points(at, v[c]);
       } else {
         v[c][0] = v[c][1] = v[c][2] = W(0.0);
@@ -50,7 +50,7 @@ size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
       if (!intact[j]) continue;
       p.energy += e[j];
       for (int c = 0; c < 4; ++c) {
-        double* o = p.out + 3 * size_t(n[4 * j + c]);
+        double* o = p.out + n[4 * j + c];
         o[0] += fs[c][0][j], o[1] += fs[c][1][j], o[2] += fs[c][2][j];
       }
     }
