@@ -30,8 +30,7 @@ void solid_pass_scalar(SolidPass& p, size_t first, size_t last) {
         x[c][i] = p.x[n[c] + i];
         v[c][i] = p.viscous ? p.v[n[c] + i] : 0.0;
       }
-    const double* r = p.rest_shape + 4 * kRestEntries * (t / 4) + t % 4;
-    for (int k = 0; k < kRestEntries; ++k) R[k] = r[4 * k];
+    for (int k = 0; k < kRestEntries; ++k) R[k] = p.rest_shape[rest_index(t, k, kRestEntries)];
     p.energy += tet_law(x, v, R, p.rest_volume[t], law, p.elastic, p.energy_wanted, p.viscous, f);
     for (int c = 0; c < 4; ++c)
       for (int i = 0; i < 3; ++i) p.out[n[c] + i] += f[c][i];
@@ -168,7 +167,7 @@ void create_solid(tofu_world& w) {
   auto s = std::make_unique<SolidState>();
   s->law = solid_law(w.def.material);
   const size_t tets = mesh.tet_count();
-  s->rest_shape.assign(4 * kRestEntries * ((tets + 3) / 4), 0.0);
+  s->rest_shape.assign(8 * kRestEntries * ((tets + 7) / 8), 0.0);
   s->rest_volume.resize(tets);
   s->corners.resize(4 * tets);
   for (size_t k = 0; k < 4 * tets; ++k) s->corners[k] = 3 * mesh.tets[k];
@@ -181,7 +180,7 @@ void create_solid(tofu_world& w) {
     const Eigen::Matrix3d b = dm.inverse();
     const Eigen::Matrix3d m = b * b.transpose();
     const double entries[kRestEntries] = {m(0, 0), m(0, 1), m(0, 2), m(1, 1), m(1, 2), m(2, 2), 1.0 / dm.determinant()};
-    for (int k = 0; k < kRestEntries; ++k) s->rest_shape[4 * kRestEntries * (t / 4) + 4 * k + t % 4] = entries[k];
+    for (int k = 0; k < kRestEntries; ++k) s->rest_shape[rest_index(t, k, kRestEntries)] = entries[k];
     s->rest_volume[t] = dm.determinant() / 6.0;
   }
   s->force.assign(3 * mesh.node_count(), 0.0);

@@ -85,10 +85,9 @@ struct SolidChunk {
 struct SolidState {
   SolidLaw law;
   // What the element law keeps of each tet's rest shape (kRestEntries of
-  // sim/solid_law.h: M = D_m^-1 D_m^-T and 1 / det D_m), by blocks of four
-  // tets: entry k of tet t at [4 kRestEntries (t / 4) + 4 k + t % 4], so the
-  // vector loops load each entry of four tets at once. Zero past the last
-  // tet.
+  // sim/solid_law.h: M = D_m^-1 D_m^-T and 1 / det D_m), by blocks of eight
+  // tets (rest_index), so the vector loops load each entry of a pack of
+  // eight (or four) tets with one load. Zero past the last tet.
   std::vector<double> rest_shape;
   std::vector<double> rest_volume;   // per tet, m^3
   // Per tet, its four nodes as where their coordinates start (3 x node), so
@@ -148,6 +147,12 @@ void refresh_residual_springs(tofu_world& w);
 // rate c of M^-1 K and M^-1 C (power iteration, K and C by differences of
 // the element forces), then the largest h with h^2 omega^2 + 2 h c <= 4.
 double solid_stable_substep(const tofu_world& w);
+
+// Where entry k of tet t lies in a table of `entries` per tet stored by
+// blocks of eight tets (SolidState::rest_shape).
+inline size_t rest_index(size_t t, int k, int entries) {
+  return 8 * size_t(entries) * (t / 8) + 8 * size_t(k) + t % 8;
+}
 
 // A tet carries stress while its six edges are alive (derived from
 // spring_alive, so a rollback or a checkpoint needs nothing more).

@@ -7,11 +7,6 @@
 #include "sim/solid_pass_wide.h"
 
 namespace tofu {
-namespace {
-template <>
-Wide4 load_rest_shape<Wide4>(const double* block, int k) { return load_blocked(block, k); }
-}  // namespace
-
 size_t solid_pass_avx2(SolidPass& p, size_t first, size_t last) { return solid_pass_wide<Wide4>(p, first, last); }
 
 }  // namespace tofu

@@ -7,11 +7,6 @@
 #include "sim/solid_pass_wide.h"
 
 namespace tofu {
-namespace {
-template <>
-Wide8 load_rest_shape<Wide8>(const double* block, int k) { return load_blocked8(block, 4 * kRestEntries, k); }
-}  // namespace
-
 size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last) { return solid_pass_wide<Wide8>(p, first, last); }
 
 }  // namespace tofu

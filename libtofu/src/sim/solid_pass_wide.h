@@ -12,11 +12,6 @@
 namespace tofu {
 namespace {
 
-// Entry k of the rest-shape table (SolidState::rest_shape) for the tets of
-// the block at `block`.
-template <class W>
-W load_rest_shape(const double* block, int k);
-
 template <class W>
 size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
   constexpr int L = W::kLanes;
@@ -40,7 +35,7 @@ size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
         v[c][0] = v[c][1] = v[c][2] = W(0.0);
       }
     }
-    for (int k = 0; k < kRestEntries; ++k) R[k] = load_rest_shape<W>(p.rest_shape + kRestEntries * t, k);
+    for (int k = 0; k < kRestEntries; ++k) R[k] = W::load(p.rest_shape + rest_index(t, k, kRestEntries));
     const W energy = tet_law(x, v, R, W::load(p.rest_volume + t), law, p.elastic, p.energy_wanted, p.viscous, f);
     alignas(64) double e[L], fs[4][3][L];  // fs[c][i][j]
     energy.store(e);

@@ -143,11 +143,6 @@ inline void load_points(const double* const at[4], Wide4 out[3]) {
   out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
   out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
 }
-
-// Entry k of a per-tet table stored by blocks of four tets (entry k of
-// tet t at [block_size (t / 4) + 4 k + t % 4]), for the tets of the block
-// at `block`.
-inline Wide4 load_blocked(const double* block, int k) { return _mm256_loadu_pd(block + 4 * k); }
 #endif  // __AVX2__
 
 }  // namespace
@@ -180,11 +175,6 @@ inline void load_points(const double* const at[8], Wide8 out[3]) {
   load_points(at, low);
   load_points(at + 4, high);
   for (int i = 0; i < 3; ++i) out[i] = join(low[i], high[i]);
-}
-
-// Two blocks of four tets (load_blocked's layout) side by side.
-inline Wide8 load_blocked8(const double* block, size_t block_size, int k) {
-  return join(load_blocked(block, k), load_blocked(block + block_size, k));
 }
 
 }  // namespace
