@@ -20,6 +20,7 @@ add_executable(tofu_unit_tests
   unit/test_world_fragments.cpp
   unit/test_world_free_node.cpp
   unit/test_world_guard.cpp
+  unit/test_world_host_tasks.cpp
   unit/test_world_press.cpp
   unit/test_world_profile.cpp
   unit/test_world_spring_pair.cpp

@@ -101,6 +101,9 @@ TOFU_OUT_HANDLE(tofu_runner)
 %ignore tofu_mesh_def::origin;
 %ignore tofu_tool_def::points;
 %ignore tofu_world_def::gravity;
+%ignore tofu_world_def::enqueue_task;    /* a host's task system: C callbacks */
+%ignore tofu_world_def::finish_task;
+%ignore tofu_world_def::task_context;
 %ignore tofu_step_report::tool_force;
 %ignore tofu_step_report::tool_force_filtered;
 %ignore tofu_device_state::position;

@@ -238,6 +238,18 @@ typedef struct tofu_material {
                                any spacing (solid 0.0034; 0: no scaling)    */
 } tofu_material;
 
+/* A host's task system for the tick's threads (tofu_world_def.enqueue_task,
+   finish_task), as Box2D v3's b2WorldDef.enqueueTask/finishTask. For each
+   pass the world calls enqueue_task(task, task_data, task_context)
+   threads - 1 times, runs its own share, then finish_task(handle,
+   task_context) on each handle it got back, before the pass ends. The host
+   runs task(task_data) once per enqueue, on any thread; enqueue_task may
+   also run it at once and return NULL (then it is not finished). The
+   callbacks are called from the thread that steps the world only. */
+typedef void tofu_task_fn(void* task_data);
+typedef void* tofu_enqueue_task_fn(tofu_task_fn* task, void* task_data, void* task_context);
+typedef void tofu_finish_task_fn(void* handle, void* task_context);
+
 /* tofu_world_def holds tofu_material by value (and tofu_scene_info holds
    tofu_world_def): so that the fields after it never move, tofu_material is
    frozen as it is here, and new parameters are appended to tofu_world_def. */
@@ -265,6 +277,12 @@ typedef struct tofu_world_def {
      8,192 tets (its element passes run in chunks of that many). The
      results are the same, bit for bit, for any number. */
   uint32_t threads;
+  /* The host's task system those threads come from (tofu_task_fn above),
+     both set or both NULL: the library's own pool of threads - 1 workers,
+     the default. task_context is handed back to both. */
+  tofu_enqueue_task_fn* enqueue_task;
+  tofu_finish_task_fn* finish_task;
+  void* task_context;
 } tofu_world_def;
 
 typedef struct tofu_step_report {

@@ -49,7 +49,7 @@ void compute_exponential_constants(tofu_world& w) {
 
 namespace {
 
-// One thread's share of the nodes (every node is independent of the others).
+// One part of the nodes (every node is independent of the others).
 void integrate_part(void* context, unsigned part, unsigned parts) {
   tofu_world& w = *static_cast<tofu_world*>(context);
   const size_t n = w.masses.size(), first = n * part / parts, last = n * (part + 1) / parts;

@@ -36,14 +36,14 @@ RangeFn range_fn(const SpringPassOptions& o) {
   }
 }
 
-// One thread's share of the pass: a run of whole blocks, each block's
-// energy summed on its own (w.block_elastic) so that the total does not
-// depend on where the shares begin.
+// One part of the pass: a run of whole blocks, each block's energy summed
+// on its own (w.block_elastic) so that the total does not depend on where
+// the parts begin.
 struct PassJob {
   tofu_world* w;
   RangeFn range;
   Pass base;
-  size_t cut_of_part[kMaxThreads];
+  size_t cut_of_part[kMaxParts];
 };
 
 void run_part(void* context, unsigned part, unsigned parts) {
@@ -76,7 +76,7 @@ SpringPassResult spring_pass(tofu_world& w, const SpringPassOptions& o) {
   else
     run_part(&job, 0, 1);
   SpringPassResult r;
-  for (unsigned t = 0; t < (w.pool ? w.pool->threads() : 1u); ++t) r.cut += job.cut_of_part[t];
+  for (unsigned t = 0; t < (w.pool ? w.pool->parts() : 1u); ++t) r.cut += job.cut_of_part[t];
   for (double e : w.block_elastic) r.elastic += e;  // in block order
   return r;
 }

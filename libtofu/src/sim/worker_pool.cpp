@@ -1,5 +1,7 @@
 #include "sim/worker_pool.h"
 
+#include <algorithm>
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -12,64 +14,95 @@ inline void pause() {
 #endif
 }
 
-// Spins until done() or kSpinTime has passed; true if done() came true.
+constexpr uint64_t kPartMask = 0xffffffffull;
+
+// Waits until done(): spins for `spin`, then yields the core until `yield`
+// has passed; true if done() came true in that time.
 template <class Done>
-bool spin_until(Done done, std::chrono::microseconds limit) {
-  const auto deadline = std::chrono::steady_clock::now() + limit;
+bool wait_briefly(Done done, std::chrono::microseconds spin, std::chrono::microseconds yield) {
+  const auto start = std::chrono::steady_clock::now();
   for (;;) {
     for (int i = 0; i < 64; ++i) {
       if (done()) return true;
       pause();
     }
-    if (std::chrono::steady_clock::now() >= deadline) return done();
+    const auto waited = std::chrono::steady_clock::now() - start;
+    if (waited >= yield) return done();
+    if (waited >= spin) std::this_thread::yield();
   }
 }
 }  // namespace
 
-WorkerPool::WorkerPool(unsigned threads) {
-  for (unsigned part = 1; part < threads; ++part) workers_.emplace_back([this, part] { work(part); });
+WorkerPool::WorkerPool(unsigned threads, const HostTasks& host)
+    : threads_(std::max(1u, threads)), parts_(threads_ * kPartsPerThread), host_(host) {
+  ticket_.store(parts_, std::memory_order_relaxed);  // run 0: every part claimed
+  if (host_.enqueue) return;
+  for (unsigned t = 1; t < threads_; ++t) workers_.emplace_back([this] { work(); });
 }
 
 WorkerPool::~WorkerPool() {
+  stop_.store(true, std::memory_order_seq_cst);
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stop_.store(true, std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
 }
 
-void WorkerPool::run(Job job, void* context) {
-  const unsigned parts = threads();
-  job_ = job;
-  context_ = context;
-  pending_.store(parts - 1, std::memory_order_relaxed);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    generation_.fetch_add(1, std::memory_order_release);
+void WorkerPool::run_parts() {
+  uint64_t t = ticket_.load(std::memory_order_acquire);
+  while ((t & kPartMask) < parts_) {
+    if (!ticket_.compare_exchange_weak(t, t + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
+    // A part of this run is claimed and not yet finished, so the run (and
+    // job_, context_) cannot have moved on.
+    job_(context_, unsigned(t & kPartMask), parts_);
+    finished_.fetch_add(1, std::memory_order_acq_rel);
+    t = ticket_.load(std::memory_order_acquire);
   }
-  wake_.notify_all();
-  job(context, 0, parts);
-  if (spin_until([this] { return pending_.load(std::memory_order_acquire) == 0; }, kSpinTime)) return;
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
 }
 
-void WorkerPool::work(unsigned part) {
-  uint64_t seen = 0;
+void WorkerPool::host_task(void* pool) { static_cast<WorkerPool*>(pool)->run_parts(); }
+
+void WorkerPool::run(Job job, void* context) {
+  job_ = job;
+  context_ = context;
+  finished_.store(0, std::memory_order_relaxed);
+  const uint64_t run = (ticket_.load(std::memory_order_relaxed) >> 32) + 1;
+  ticket_.store(run << 32, std::memory_order_seq_cst);  // publishes job_ and context_
+  if (host_.enqueue) {
+    void* tasks[kMaxThreads];
+    for (unsigned t = 1; t < threads_; ++t) tasks[t] = host_.enqueue(host_task, this, host_.context);
+    run_parts();
+    // NULL: the host ran the task within enqueue_task.
+    for (unsigned t = 1; t < threads_; ++t)
+      if (tasks[t]) host_.finish(tasks[t], host_.context);
+  } else {
+    if (sleepers_.load(std::memory_order_seq_cst) > 0) {
+      { std::lock_guard<std::mutex> lock(mutex_); }
+      wake_.notify_all();
+    }
+    run_parts();
+  }
+  // Only parts that another thread claimed and is running are left: wait
+  // for them without sleeping (a worker that was descheduled holding one
+  // gets the core back sooner when this thread yields).
+  while (finished_.load(std::memory_order_acquire) < parts_)
+    wait_briefly([this] { return finished_.load(std::memory_order_acquire) == parts_; }, kSpinTime, kYieldTime);
+}
+
+void WorkerPool::work() {
+  const auto has_work = [this] {
+    return (ticket_.load(std::memory_order_seq_cst) & kPartMask) < parts_ || stop_.load(std::memory_order_seq_cst);
+  };
   for (;;) {
-    if (!spin_until([&] { return generation_.load(std::memory_order_acquire) != seen; }, kSpinTime)) {
+    if (!wait_briefly(has_work, kSpinTime, kYieldTime)) {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
+      sleepers_.fetch_add(1, std::memory_order_seq_cst);
+      wake_.wait(lock, has_work);
+      sleepers_.fetch_sub(1, std::memory_order_relaxed);
     }
-    seen = generation_.load(std::memory_order_acquire);
     if (stop_.load(std::memory_order_relaxed)) return;
-    job_(context_, part, threads());
-    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_.notify_one();
-    }
+    run_parts();
   }
 }
 

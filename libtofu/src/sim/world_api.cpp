@@ -75,6 +75,9 @@ tofu_status validate(const tofu_world_def& d) {
   if (d.threads > tofu::kMaxThreads)
     return fail(TOFU_E_INVALID_ARGUMENT, "threads must be <= %u (0 or 1: the calling thread only), got %u",
                 tofu::kMaxThreads, d.threads);
+  if ((d.enqueue_task == nullptr) != (d.finish_task == nullptr))
+    return fail(TOFU_E_INVALID_ARGUMENT, "enqueue_task and finish_task are set together (a host's task system) or "
+                "both NULL (the library's pool), got %s", d.enqueue_task ? "finish_task is NULL" : "enqueue_task is NULL");
   if (!tofu::finite3(d.gravity)) return fail(TOFU_E_INVALID_ARGUMENT, "gravity must be finite, got (%g, %g, %g)", d.gravity[0], d.gravity[1], d.gravity[2]);
   if (!std::isfinite(d.ground_height)) return fail(TOFU_E_INVALID_ARGUMENT, "ground_height must be finite, got %g", d.ground_height);
   if (d.force_filter_window < 1 || d.force_filter_window > 10000) return fail(TOFU_E_INVALID_ARGUMENT, "force_filter_window must be in [1, 10000] ticks, got %u", d.force_filter_window);
@@ -200,7 +203,9 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
     tofu::build_spring_gather(*w);
     threads = std::min<size_t>(def->threads, s / tofu::kSpringsPerThread);
   }
-  if (threads > 1) w->pool = std::make_unique<tofu::WorkerPool>(unsigned(threads));
+  if (threads > 1)
+    w->pool = std::make_unique<tofu::WorkerPool>(unsigned(threads),
+                                                 tofu::HostTasks{def->enqueue_task, def->finish_task, def->task_context});
   // substeps 0: as many as the integrator's stable step needs, with a
   // margin for the stiffening of a deformed state (0.8 of it).
   const bool explicit_integrator = def->integrator == TOFU_INTEGRATOR_EXPONENTIAL ||
