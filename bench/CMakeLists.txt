@@ -1,7 +1,8 @@
 # Benchmarks (Google Benchmark); bench/run_all.sh (or `make bench`)
 # runs them all and prints the table. See docs/performance.md.
 add_library(tofu_bench_common STATIC scenes.cpp reference_loop.cpp floor_kernel.cpp)
-target_link_libraries(tofu_bench_common PUBLIC tofu::tofu PRIVATE tofu_warnings)
+# The benchmarks hold their handles in bindings/cpp/tofu.hpp's RAII owners.
+target_link_libraries(tofu_bench_common PUBLIC tofu::tofu tofu::cpp PRIVATE tofu_warnings)
 
 add_executable(tofu_bench bench_tick.cpp)
 target_link_libraries(tofu_bench PRIVATE tofu_bench_common benchmark::benchmark tofu_warnings)
@@ -55,4 +56,4 @@ endif()
 # The fidelity table of docs/material.md: the paper's model and the solid
 # model side by side on the press and the material checks (physics, not speed).
 add_executable(tofu_fidelity fidelity.cpp)
-target_link_libraries(tofu_fidelity PRIVATE tofu::tofu tofu_warnings)
+target_link_libraries(tofu_fidelity PRIVATE tofu::tofu tofu::cpp tofu_warnings)

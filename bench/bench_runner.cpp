@@ -42,6 +42,7 @@
 #include "scenes.h"
 #include "tofu/tofu.h"
 #include "tofu/tofu_device.h"
+#include "tofu/tofu.hpp"
 
 namespace {
 
@@ -81,53 +82,47 @@ const char* kPress =
 
 void BM_RunnerCubePress(benchmark::State& state) {
   const int ms = static_cast<int>(state.range(0));
-  tofu_mesh_def md = tofu_mesh_def_default();
-  tofu_mesh* mesh = nullptr;
-  if (tofu_mesh_build(&md, &mesh) != TOFU_OK) {
-    state.SkipWithError(tofu_last_error());
-    return;
-  }
+  const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
+  if (!mesh) return state.SkipWithError("mesh build failed");
   tofu_runner_stats sum{};
   double p50 = 0, p99 = 0, jmax = 0, tmax = 0, tmean = 0, seconds = 0, hot = 0;
   int snapshots = 0, realtime = 0;
   for (auto _ : state) {
-    tofu_world_def wd = tofu_world_def_paper();
-    tofu_world* world = nullptr;
-    tofu_device* dev = nullptr;
-    tofu_runner* runner = nullptr;
-    tofu_tool_def stick = tofu_tool_round_stick();
-    if (tofu_world_create(mesh, &wd, &world) != TOFU_OK || tofu_world_set_tool(world, &stick) != TOFU_OK ||
-        tofu_device_open("simulated", kPress, &dev) != TOFU_OK ||
-        tofu_runner_create(world, dev, nullptr, &runner) != TOFU_OK) {
-      state.SkipWithError(tofu_last_error());
-      tofu_device_close(dev);
-      tofu_world_destroy(world);
+    tofu::World world;
+    tofu::Device dev;
+    tofu::Runner runner;
+    try {
+      world = tofu::World(mesh, tofu_world_def_paper());
+      world.set_tool(tofu::tools::round_stick());
+      dev = tofu::Device::open("simulated", kPress);
+      runner = tofu::Runner(world, dev);
+    } catch (const tofu::Error& e) {
+      state.SkipWithError(e.what());
       break;
     }
     std::atomic<bool> done{false};
     std::atomic<int> taken{0};
     std::thread reader([&] {
-      std::vector<double> positions(3 * tofu_world_node_count(world));
+      std::vector<double> positions(3 * world.node_count());
       tofu_snapshot snap = tofu_snapshot_default();
       snap.positions = positions.data();
-      snap.node_capacity = tofu_world_node_count(world);
+      snap.node_capacity = world.node_count();
       while (!done.load()) {
-        if (tofu_runner_snapshot(runner, &snap) == TOFU_OK && snap.runner_tick > 0) ++taken;
+        if (tofu_runner_snapshot(runner.get(), &snap) == TOFU_OK && snap.runner_tick > 0) ++taken;
         std::this_thread::sleep_for(std::chrono::microseconds(300));
       }
     });
-    tofu_runner_start(runner);
+    tofu_runner_start(runner.get());
     std::this_thread::sleep_for(std::chrono::milliseconds(ms));
     tofu_runner_stats s{};
     s.struct_size = sizeof s;
-    tofu_runner_get_stats(runner, &s);
-    tofu_runner_stop(runner);
+    tofu_runner_get_stats(runner.get(), &s);
+    tofu_runner_stop(runner.get());
     done = true;
     reader.join();
-    tofu_runner_destroy(runner);
-    tofu_device_close(dev);
-    hot += hot_tick_mean_us(world);  // the same world, where the press left it
-    tofu_world_destroy(world);
+    runner = tofu::Runner();  // the runner goes before its device and world
+    dev = tofu::Device();
+    hot += hot_tick_mean_us(world.get());  // the same world, where the press left it
 
     sum.ticks += s.ticks;
     sum.overruns += s.overruns;
@@ -171,9 +166,8 @@ BENCHMARK(BM_RunnerCubePress)
 // model, the stick going 3 to 5 mm deep at 1 mm/s); each tick's work is timed.
 void BM_ServoCubePress(benchmark::State& state) {
   const int ms = static_cast<int>(state.range(0));
-  tofu_mesh_def md = tofu_mesh_def_default();
-  tofu_mesh* mesh = nullptr;
-  if (tofu_mesh_build(&md, &mesh) != TOFU_OK) return state.SkipWithError(tofu_last_error());
+  const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
+  if (!mesh) return state.SkipWithError("mesh build failed");
   std::vector<double> ticks_us;
   double hot = 0;
   for (auto _ : state) {
@@ -190,10 +184,8 @@ void BM_ServoCubePress(benchmark::State& state) {
       p.tick();
       ticks_us.push_back(us_between(t0, Clock::now()));
     }
-    hot += hot_tick_mean_us(p.world);
-    tofu_world_destroy(p.world);
+    hot += hot_tick_mean_us(p.world.get());
   }
-  tofu_mesh_destroy(mesh);
   const double iterations = static_cast<double>(state.iterations());
   if (iterations == 0 || ticks_us.empty()) return;
   hot /= iterations;

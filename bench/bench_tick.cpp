@@ -47,21 +47,28 @@ using namespace tofu_bench;
 struct MeshEntry {
   const char* name;
   double edge;
-  tofu_mesh* mesh = nullptr;
+  tofu::Mesh mesh;
 };
-MeshEntry g_meshes[] = {{"cube", kEdgeCube}, {"box10k", kEdge10k}, {"box100k", kEdge100k}, {"box1M", kEdge1M}};
+MeshEntry g_meshes[] = {{"cube", kEdgeCube, {}}, {"box10k", kEdge10k, {}}, {"box100k", kEdge100k, {}},
+                        {"box1M", kEdge1M, {}}};
 
-// Meshes are built once, on first use, and shared by every run.
-const tofu_mesh* mesh_of(int which) {
+// Meshes are built once, on first use, and shared by every run (empty if
+// the build failed).
+const tofu::Mesh& mesh_of(int which) {
   MeshEntry& e = g_meshes[which];
   if (!e.mesh) e.mesh = build_box(e.edge);
   return e.mesh;
 }
 
-struct WorldPtr {
-  tofu_world* w = nullptr;
-  ~WorldPtr() { tofu_world_destroy(w); }
-};
+// The world of `def` on `mesh`, or empty with the run skipped.
+tofu::World world_or_skip(benchmark::State& state, const tofu::Mesh& mesh, const tofu_world_def& def) {
+  try {
+    return tofu::World(mesh, def);
+  } catch (const tofu::Error& e) {
+    state.SkipWithError(e.what());
+    return {};
+  }
+}
 
 void set_counters(benchmark::State& state, const tofu_mesh* mesh, uint32_t substeps, size_t world_bytes) {
   const tofu_mesh_info mi = info(mesh);
@@ -81,8 +88,7 @@ void set_counters(benchmark::State& state, const tofu_mesh* mesh, uint32_t subst
 // clock) over it, "floor_us" the floor itself.
 void set_floor_counters(benchmark::State& state, int which, FloorKernel::Elements elements, uint32_t substeps,
                         bool wall, double loop_seconds) {
-  const tofu_mesh* mesh = mesh_of(which);
-  FloorKernel floor(mesh, elements);
+  FloorKernel floor(mesh_of(which).get(), elements);
   const double per_tick = floor.seconds_per_pass(wall) * substeps;
   const double iterations = double(state.iterations() ? state.iterations() : 1);
   state.counters["x floor"] = loop_seconds / iterations / per_tick;
@@ -102,36 +108,33 @@ void fill_report_counters(benchmark::State& state, const tofu_world* w, double c
 // for each of the harness's calibration rounds), then 200 ticks of the
 // 1 mm/s press, then the measured ticks.
 void press_with(benchmark::State& state, const tofu_world_def& def, FloorKernel::Elements elements) {
-  const tofu_mesh* mesh = mesh_of(0);
+  const tofu::Mesh& mesh = mesh_of(0);
   if (!mesh) return state.SkipWithError("mesh build failed");
   Press p;
   if (!make_press(mesh, def, 0.003, 1e-5, 200, &p)) return state.SkipWithError("setup failed");
-  WorldPtr guard{p.world};
-  tofu_world_def got{};
-  got.struct_size = sizeof got;
-  tofu_world_get_def(p.world, &got);  // the substeps the world took (the solid model's are automatic)
+  const tofu_world_def got = p.world.def();  // the substeps the world took (the solid model's are automatic)
   tofu_step_report r{};
   r.struct_size = sizeof r;
-  tofu_world_get_report(p.world, &r);
+  tofu_world_get_report(p.world.get(), &r);
   const size_t alive_before = r.springs_alive;
   double contacts = 0;
   const double t0 = seconds_now(false);
   for (auto _ : state) {
     p.tick();
-    tofu_world_get_report(p.world, &r);
+    tofu_world_get_report(p.world.get(), &r);
     contacts += double(r.contact_count);
   }
   const double loop_seconds = seconds_now(false) - t0;
-  set_counters(state, mesh, got.substeps, tofu_world_memory_bytes(p.world));
-  fill_report_counters(state, p.world, contacts, alive_before);
+  set_counters(state, mesh.get(), got.substeps, p.world.memory_bytes());
+  fill_report_counters(state, p.world.get(), contacts, alive_before);
   set_floor_counters(state, 0, elements, got.substeps, false, loop_seconds);
 }
 
 // The paper's cube press on the paper's model.
 void press(benchmark::State& state, uint32_t features, uint32_t substeps) {
-  const tofu_mesh* mesh = mesh_of(0);
+  const tofu::Mesh& mesh = mesh_of(0);
   if (!mesh) return state.SkipWithError("mesh build failed");
-  press_with(state, world_def(mesh, features, substeps), FloorKernel::Elements::springs);
+  press_with(state, world_def(mesh.get(), features, substeps), FloorKernel::Elements::springs);
 }
 
 // The same press on the solid model (docs/material.md): its own density and
@@ -145,60 +148,59 @@ void press_solid(benchmark::State& state, uint32_t features) {
 
 // A block without a tool.
 void free_block(benchmark::State& state, int which, uint32_t features, uint32_t threads) {
-  const tofu_mesh* mesh = mesh_of(which);
+  const tofu::Mesh& mesh = mesh_of(which);
   if (!mesh) return state.SkipWithError("mesh build failed");
-  tofu_world_def def = world_def(mesh, features);
+  tofu_world_def def = world_def(mesh.get(), features);
   def.threads = threads;
-  WorldPtr w;
-  if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) return state.SkipWithError(tofu_last_error());
+  tofu::World w = world_or_skip(state, mesh, def);
+  if (!w) return;
   const bool wall = threads > 1;  // then timed by the wall clock, as the harness does
   const double t0 = seconds_now(wall);
-  for (auto _ : state) tofu_world_step(w.w, 1);
+  for (auto _ : state) tofu_world_step(w.get(), 1);
   const double loop_seconds = seconds_now(wall) - t0;
-  set_counters(state, mesh, 1, tofu_world_memory_bytes(w.w));
+  set_counters(state, mesh.get(), 1, w.memory_bytes());
   set_floor_counters(state, which, FloorKernel::Elements::springs, 1, wall, loop_seconds);
 }
 
 void reference(benchmark::State& state, int which) {
-  const tofu_mesh* mesh = mesh_of(which);
+  const tofu::Mesh& mesh = mesh_of(which);
   if (!mesh) return state.SkipWithError("mesh build failed");
-  const tofu_world_def def = world_def(mesh, kReferenceFeatures);
-  WorldPtr w;
-  if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) return state.SkipWithError(tofu_last_error());
-  ReferenceLoop ref(mesh, w.w);
+  tofu::World w = world_or_skip(state, mesh, world_def(mesh.get(), kReferenceFeatures));
+  if (!w) return;
+  ReferenceLoop ref(mesh.get(), w.get());
   const double t0 = seconds_now(false);
   for (auto _ : state) ref.step();
   const double loop_seconds = seconds_now(false) - t0;
-  set_counters(state, mesh, 1, 0);
+  set_counters(state, mesh.get(), 1, 0);
   set_floor_counters(state, which, FloorKernel::Elements::springs, 1, false, loop_seconds);
 }
 
 #ifdef TOFU_BENCH_HAVE_BULLET
 void bullet(benchmark::State& state, int which) {
-  const tofu_mesh* mesh = mesh_of(which);
+  const tofu::Mesh& mesh = mesh_of(which);
   if (!mesh) return state.SkipWithError("mesh build failed");
-  const tofu_world_def def = world_def(mesh, 0);
-  WorldPtr w;
-  if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) return state.SkipWithError(tofu_last_error());
-  BulletPeer peer(mesh, w.w);
+  tofu::World w = world_or_skip(state, mesh, world_def(mesh.get(), 0));
+  if (!w) return;
+  BulletPeer peer(mesh.get(), w.get());
   for (auto _ : state) peer.step();
-  set_counters(state, mesh, 1, 0);
+  set_counters(state, mesh.get(), 1, 0);
 }
 #endif
 
 // Same positions to 1e-9 m after 100 ticks, or the comparison is not fair.
 bool check_reference(int which) {
-  const tofu_mesh* mesh = mesh_of(which);
+  const tofu::Mesh& mesh = mesh_of(which);
   if (!mesh) return false;
-  const tofu_world_def def = world_def(mesh, kReferenceFeatures);
-  WorldPtr w;
-  if (tofu_world_create(mesh, &def, &w.w) != TOFU_OK) {
-    std::fprintf(stderr, "reference check: %s\n", tofu_last_error());
+  tofu::World w;
+  try {
+    w = tofu::World(mesh, world_def(mesh.get(), kReferenceFeatures));
+  } catch (const tofu::Error& e) {
+    std::fprintf(stderr, "reference check: %s\n", e.what());
     return false;
   }
-  ReferenceLoop ref(mesh, w.w);
+  ReferenceLoop ref(mesh.get(), w.get());
   for (int t = 0; t < 100; ++t) {
-    if (tofu_world_step(w.w, 1) != TOFU_OK) {
+    if (tofu_world_step(w.get(), 1) != TOFU_OK) {
       std::fprintf(stderr, "reference check: tick %d failed: %s\n", t, tofu_last_error());
       return false;
     }
@@ -206,8 +208,8 @@ bool check_reference(int which) {
   }
   tofu_step_report r{};
   r.struct_size = sizeof r;
-  tofu_world_get_report(w.w, &r);
-  const double diff = ref.max_position_difference(tofu_world_positions(w.w));
+  tofu_world_get_report(w.get(), &r);
+  const double diff = ref.max_position_difference(tofu_world_positions(w.get()));
   const bool ok = diff <= 1e-9 && r.springs_alive == ref.alive_count();
   std::printf("reference check (%s, %zu springs, 100 ticks, gravity + cutting): max |x_ref - x_tofu| = %.3g m, "
               "springs alive %zu vs %zu: %s\n",
@@ -291,6 +293,6 @@ int main(int argc, char** argv) {
   register_all();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  for (MeshEntry& e : g_meshes) tofu_mesh_destroy(e.mesh);
+  for (MeshEntry& e : g_meshes) e.mesh = tofu::Mesh();
   return 0;
 }

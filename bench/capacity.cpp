@@ -93,16 +93,13 @@ int main(int argc, char** argv) {
   double largest_rate = 0;
   int below = 0;  // boxes below the rate so far
   for (; edge <= max_edge * 1.0001; edge *= 1.08) {
-    tofu_mesh* mesh = build_box(edge);
+    const tofu::Mesh mesh = build_box(edge);
     if (!mesh) return 1;
-    const tofu_mesh_info mi = info(mesh);
-    if (mi.spring_count == last_springs) {  // the lattice gave the same box
-      tofu_mesh_destroy(mesh);
-      continue;
-    }
+    const tofu_mesh_info mi = mesh.info();
+    if (mi.spring_count == last_springs) continue;  // the lattice gave the same box
     last_springs = mi.spring_count;
     Press p;
-    tofu_world_def def = world_def(mesh, kHapticFeatures);
+    tofu_world_def def = world_def(mesh.get(), kHapticFeatures);
     if (solid) {
       def = tofu_world_def_default();
       def.features = kHapticFeatures;
@@ -112,21 +109,15 @@ int main(int argc, char** argv) {
     double tps = 0, wall = 0;
     ticks_per_second(p, &tps, &wall);
     if (threads > 1) tps = wall;
-    tofu_step_report r{};
-    r.struct_size = sizeof r;
-    tofu_world_get_report(p.world, &r);
-    tofu_world_def got{};
-    got.struct_size = sizeof got;
-    tofu_world_get_def(p.world, &got);
+    const tofu_step_report r = p.world.report();
+    const tofu_world_def got = p.world.def();
     std::printf("{\"edge\": %.4f, \"nodes\": %zu, \"springs\": %zu, \"ticks_per_s\": %.1f, \"wall_ticks_per_s\": %.1f, "
                 "\"ns_per_spring\": %.3f, \"contacts\": %zu, \"world_bytes\": %zu, \"threads\": %u, "
                 "\"model\": \"%s\", \"substeps\": %u, \"holds\": %s}\n",
                 edge, mi.node_count, mi.spring_count, tps, wall, 1e9 / (tps * double(mi.spring_count)),
-                r.contact_count, tofu_world_memory_bytes(p.world), threads, solid ? "solid" : "paper",
+                r.contact_count, p.world.memory_bytes(), threads, solid ? "solid" : "paper",
                 got.substeps, tps >= rate ? "true" : "false");
     std::fflush(stdout);
-    tofu_world_destroy(p.world);
-    tofu_mesh_destroy(mesh);
     if (tps < rate) {
       if (++below > past) break;
       continue;

@@ -40,18 +40,19 @@ long maxrss_kb() {
 int main(int argc, char** argv) {
   const double edge = argc > 1 ? std::atof(argv[1]) : kEdge1M;
   const long rss_start = status_kb("VmRSS");
-  tofu_mesh* mesh = build_box(edge);
+  const tofu::Mesh mesh = build_box(edge);
   if (!mesh) return 1;
   const long rss_mesh = status_kb("VmRSS"), peak_mesh = maxrss_kb();
-  const tofu_mesh_info mi = info(mesh);
-  const tofu_world_def def = world_def(mesh, TOFU_FEATURE_ALL);
-  tofu_world* world = nullptr;
-  if (tofu_world_create(mesh, &def, &world) != TOFU_OK) {
-    std::fprintf(stderr, "tofu_world_create: %s\n", tofu_last_error());
+  const tofu_mesh_info mi = mesh.info();
+  tofu::World world;
+  try {
+    world = tofu::World(mesh, world_def(mesh.get(), TOFU_FEATURE_ALL));
+  } catch (const tofu::Error& e) {
+    std::fprintf(stderr, "tofu_world_create: %s\n", e.what());
     return 1;
   }
   const long rss_world = status_kb("VmRSS");
-  if (tofu_world_step(world, 100) != TOFU_OK) {
+  if (tofu_world_step(world.get(), 100) != TOFU_OK) {
     std::fprintf(stderr, "tofu_world_step: %s\n", tofu_last_error());
     return 1;
   }
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
   const size_t mesh_public = mi.node_count * (3 * sizeof(double) + 1) +
                              mi.spring_count * (2 * sizeof(uint32_t) + sizeof(double)) +
                              mi.tet_count * (4 + 6) * sizeof(uint32_t);
-  const size_t world_bytes = tofu_world_memory_bytes(world);
+  const size_t world_bytes = world.memory_bytes();
   std::printf("{\"edge\": %.4f, \"nodes\": %zu, \"springs\": %zu, \"tets\": %zu, "
               "\"world_bytes\": %zu, \"mesh_public_bytes\": %zu, "
               "\"rss_start_kb\": %ld, \"rss_after_mesh_kb\": %ld, \"peak_after_mesh_kb\": %ld, "
@@ -71,7 +72,5 @@ int main(int argc, char** argv) {
               "\"ru_maxrss_kb\": %ld, \"vmhwm_kb\": %ld}\n",
               edge, mi.node_count, mi.spring_count, mi.tet_count, world_bytes, mesh_public, rss_start, rss_mesh,
               peak_mesh, rss_world, rss_ticks, maxrss_kb(), status_kb("VmHWM"));
-  tofu_world_destroy(world);
-  tofu_mesh_destroy(mesh);
   return 0;
 }

@@ -1,13 +1,15 @@
 // Scenes shared by the benchmarks (tofu_bench, tofu_bench_capacity,
 // tofu_peak_memory): the paper's cube and boxes of a given edge, all at the
 // paper's 3.4 mm spacing and the paper's density (30 g per 27 cm^3), so a
-// bigger box is the same tofu, only more of it. Public C API only.
+// bigger box is the same tofu, only more of it. Public C API only, its
+// handles held by the RAII owners of bindings/cpp/tofu.hpp.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 #include "tofu/tofu.h"
+#include "tofu/tofu.hpp"
 
 namespace tofu_bench {
 
@@ -23,7 +25,7 @@ constexpr uint32_t kHapticFeatures = TOFU_FEATURE_CUTTING | TOFU_FEATURE_FRICTIO
 constexpr uint32_t kReferenceFeatures = TOFU_FEATURE_CUTTING;
 
 // A cube of edge `edge` m (0.03: the paper's cube), bottom on y = 0.
-tofu_mesh* build_box(double edge);  // nullptr (message on stderr) on failure
+tofu::Mesh build_box(double edge);  // empty (message on stderr) on failure
 
 // The world def for that box: Table 1 of the paper, total mass by density.
 tofu_world_def world_def(const tofu_mesh* mesh, uint32_t features, uint32_t substeps = 1);
@@ -42,14 +44,14 @@ tofu_mesh_info info(const tofu_mesh* mesh);
 // moves it between depth and depth + 2 mm and back at 1 mm/s: always in
 // contact, and the same scene however many iterations a harness runs.
 struct Press {
-  tofu_world* world = nullptr;
+  tofu::World world;
   double top = 0, depth = 0;
   uint64_t t = 0;
   void tick();  // set the tool pose of the next tick and step one tick
 };
 // Creates the world and the tool, lowers it, runs `settle` ticks of tick().
 // false (message on stderr) on failure.
-bool make_press(const tofu_mesh* mesh, const tofu_world_def& def, double depth, double approach,
+bool make_press(const tofu::Mesh& mesh, const tofu_world_def& def, double depth, double approach,
                 uint32_t settle, Press* out);
 
 }  // namespace tofu_bench
