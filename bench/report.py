@@ -161,6 +161,14 @@ def floor_section(get):
     ]
 
 
+def machine_name(m, context):
+    """'2 vCPU KVM guest, Intel(R) Xeon(R) Processor model 167, AVX-512' from run_all.sh's meta."""
+    cores = m.get("cores", context.get("num_cpus", "?"))
+    where = f"{cores} vCPU {m['hypervisor']} guest" if m.get("hypervisor") else f"{cores} cores"
+    cpu = m.get("cpu", "?") + (f" model {m['cpu_model']}" if m.get("cpu_model") else "")
+    return ", ".join([where, cpu] + ([m["vector"]] if m.get("vector") else []))
+
+
 def first_run(runs, prefix):
     """The first run whose name starts with prefix (names carry their arguments), or None."""
     for name in sorted(runs or {}):
@@ -209,8 +217,7 @@ def build_report(bench, context, capacity, memory, meta, capacity2=(), runner=No
     lines = []
     m = meta or {}
     lines.append(
-        f"Measured {m.get('date', context.get('date', '?'))} on {m.get('cpu', '?')}, "
-        f"{m.get('cores', context.get('num_cpus', '?'))} cores, libtofu at `{m.get('git', '?')}`, "
+        f"Measured {m.get('date', context.get('date', '?'))} on {machine_name(m, context)}, libtofu at `{m.get('git', '?')}`, "
         f"load average {m.get('load', '?')} at the start (the machine was shared). Times are CPU "
         f"time of the benchmark thread (one core); the ratios compare runs of the same process "
         f"on the same mesh, their repetitions interleaved, which is what to trust when the machine is busy."
@@ -353,7 +360,7 @@ def build_report(bench, context, capacity, memory, meta, capacity2=(), runner=No
             best = max(best, cap2[-1]["largest_springs"])
         trows.append(
             [
-                ">= 500k-spring box at 1 kHz, one substep",
+                ">= 500k-spring box at 1 kHz on two threads, one substep, haptic features, stick pressing",
                 got,
                 "met" if best >= TARGETS["capacity_springs"] else "not met",
             ]
@@ -369,6 +376,12 @@ def build_report(bench, context, capacity, memory, meta, capacity2=(), runner=No
                       f"{fmt_ratio(servo['p99 x hot'])} ({fmt_num(servo['tick_p99_us'])} us against {fmt_num(servo['hot_tick_mean_us'])} us)",
                       "met" if servo["p99 x hot"] <= TARGETS["servo_p99_x_hot"] else "not met"])
     lines.append(table(["target", "measured", ""], trows))
+    lines.append("")
+    lines.append(
+        f"The goals are issue 17's; measured on {machine_name(m, context)}, shared with other engineers' builds "
+        f"and tests (load average {m.get('load', '?')} at the start), so a 1 kHz deadline met on one run may be "
+        "missed on the next: the ratios, taken in one process one run after the other, are what carries over."
+    )
     lines.append("")
 
     # --- all runs

@@ -42,9 +42,14 @@ else
   if [ -n "$(git -C "$root" status --porcelain -- libtofu 2>/dev/null)" ]; then git_rev="$git_rev + uncommitted changes in libtofu/"; fi
 fi
 cpu=$(lscpu 2>/dev/null | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
+# The machine named as the goals are quoted: model number, hypervisor, widest vector unit.
+cpu_model=$(lscpu 2>/dev/null | sed -n 's/^Model:[[:space:]]*//p' | head -1)
+hypervisor=$(lscpu 2>/dev/null | sed -n 's/^Hypervisor vendor:[[:space:]]*//p' | head -1)
+vector=$(grep -qw avx512f /proc/cpuinfo && echo AVX-512 || { grep -qw avx2 /proc/cpuinfo && echo AVX2 || echo SSE2; })
 python3 - "$out/meta.json" <<PY
 import json, sys
 json.dump({"date": "$(date -u '+%Y-%m-%d %H:%M UTC')", "cpu": "$cpu", "cores": "$(nproc)",
+           "cpu_model": "$cpu_model", "hypervisor": "$hypervisor", "vector": "$vector",
            "git": "$git_rev", "load": "$(cut -d' ' -f1-3 /proc/loadavg)",
            "command": "bench/run_all.sh"}, open(sys.argv[1], "w"))
 PY
