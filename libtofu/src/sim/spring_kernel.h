@@ -25,11 +25,9 @@ struct Pass {
   const double* x;       // positions, 3 per node
   const uint32_t* ends;  // 2 per spring
   const double* rest;    // l0
+  const double* limit2;  // (l_p l0)^2, with cutting
   uint8_t* alive;
   double k, half_k;
-  // l_p (eq 8: cut past l_p l0): the threshold (l_p l0)^2 is computed from
-  // l0, which the pass reads anyway, not read from an array of its own.
-  double stretch_limit;
   double* force;         // 4 per spring
   size_t cut = 0;
   double elastic[kLanes] = {0, 0, 0, 0};
@@ -54,10 +52,11 @@ size_t springs(Pass& p, size_t first, size_t last) {
   const double* x = p.x;
   const uint32_t* ends = p.ends;
   const double* rest = p.rest;
+  const double* limit2 = p.limit2;
   uint8_t* alive = p.alive;
   double* force = p.force;
   size_t cut = 0;
-  const T k(p.k), half_k(p.half_k), stretch_limit(p.stretch_limit);
+  const T k(p.k), half_k(p.half_k);
   T elastic[sums];
   for (size_t j = 0; j < sums; ++j) elastic[j] = kEnergy ? P::load(p.elastic + lanes * j) : T(0.0);
   size_t e = first;
@@ -66,10 +65,8 @@ size_t springs(Pass& p, size_t first, size_t last) {
     for (size_t j = 0; j < lanes; ++j)
       d[j] = P::load_point(x + 3 * size_t(ends[2 * (e + j) + 1])) - P::load_point(x + 3 * size_t(ends[2 * (e + j)]));
     const T length2 = P::squared_norms(d);
-    const T l0 = P::load(rest + e);
     if (kCut) {  // eq 8; a cut is rare, and written byte by byte
-      const T limit = stretch_limit * l0;
-      const unsigned keep = P::less_equal(length2, limit * limit);
+      const unsigned keep = P::less_equal(length2, P::load(limit2 + e));
       if (keep != (1u << lanes) - 1) {
         for (size_t j = 0; j < lanes; ++j) {
           if (keep >> j & 1) continue;
@@ -79,7 +76,7 @@ size_t springs(Pass& p, size_t first, size_t last) {
       }
     }
     const T live = P::load_flags(alive + e);
-    const Spring<T> s = spring_at(length2, l0);
+    const Spring<T> s = spring_at(length2, P::load(rest + e));
     if (kEnergy) {
       T& sum = elastic[(e / lanes) % sums];
       sum = sum + P::unless_zero(live, spring_energy(s, half_k));

@@ -66,8 +66,8 @@ SpringPassResult spring_pass(tofu_world& w, const SpringPassOptions& o) {
   const tofu_mesh& mesh = *w.mesh;
   w.spring_forces_ready = false;
   PassJob job{&w, range_fn(o),
-              Pass{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(), w.spring_alive.data(),
-                   w.def.material.spring_k, 0.5 * w.def.material.spring_k, w.def.material.stretch_limit,
+              Pass{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(), w.cut_length_squared.data(),
+                   w.spring_alive.data(), w.def.material.spring_k, 0.5 * w.def.material.spring_k,
                    w.spring_force.data()},
               {}};
   if (!job.range) return {};
@@ -92,8 +92,8 @@ bool carry_spring_forces() {
 
 void patch_spring_forces(tofu_world& w) {
   const tofu_mesh& mesh = *w.mesh;
-  Pass p{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(), w.spring_alive.data(),
-         w.def.material.spring_k, 0.5 * w.def.material.spring_k, w.def.material.stretch_limit, w.spring_force.data()};
+  Pass p{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(), nullptr,
+         w.spring_alive.data(), w.def.material.spring_k, 0.5 * w.def.material.spring_k, w.spring_force.data()};
   for (uint32_t i : w.moved_nodes)
     for (uint32_t j = mesh.node_spring_offset[i]; j < mesh.node_spring_offset[i + 1]; ++j) {
       const size_t e = mesh.node_spring_slot[j] >> 1;

@@ -130,6 +130,8 @@ struct tofu_world {
   // TOFU_MODEL_SOLID only: the elements, their forces and fracture limits
   // (sim/solid.h). The paper model's spring arrays above stay empty then.
   std::unique_ptr<tofu::SolidState> solid;
+  // Per spring: the cut threshold (l_p l0)^2, only with TOFU_FEATURE_CUTTING.
+  std::vector<double> cut_length_squared;
 
   tofu::Tool tool;
   std::vector<tofu::Contact> contacts;

@@ -237,6 +237,14 @@ extern "C" tofu_status tofu_world_create(const tofu_mesh* mesh, const tofu_world
       tofu::create_xpbd_state(*w);
       break;
   }
+  if (!solid && (def->features & TOFU_FEATURE_CUTTING)) {
+    const double lp = def->material.stretch_limit;
+    w->cut_length_squared.resize(s);
+    for (size_t k = 0; k < s; ++k) {
+      const double limit = lp * mesh->rest_lengths[k];
+      w->cut_length_squared[k] = limit * limit;
+    }
+  }
   w->force_history.assign(3 * size_t(def->force_filter_window), 0.0);
   w->object_size = rest_diagonal(*mesh);
   // Every node may be held at once: reserving that keeps the tick free of
@@ -387,7 +395,7 @@ extern "C" size_t tofu_world_memory_bytes(const tofu_world* w) {
          bytes_of(w->gather.rows) + bytes_of(w->gather.overflow_offset) + bytes_of(w->gather.overflow_split) +
          bytes_of(w->gather.overflow) + bytes_of(w->moved_nodes) + bytes_of(w->block_elastic) +
          bytes_of(k.decay) + bytes_of(k.velocity_to_position) + bytes_of(k.force_to_velocity) +
-         bytes_of(k.force_to_position) + bytes_of(w->damping_decay) + bytes_of(w->contacts) +
+         bytes_of(k.force_to_position) + bytes_of(w->damping_decay) + bytes_of(w->cut_length_squared) + bytes_of(w->contacts) +
          bytes_of(w->force_history) + bytes_of(b.positions) + bytes_of(b.velocities) +
          bytes_of(b.spring_alive) + bytes_of(b.contacts) + bytes_of(b.hold) +
          (w->xpbd ? bytes_of(w->xpbd->previous) + bytes_of(w->xpbd->lambda) : 0) +
