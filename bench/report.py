@@ -378,7 +378,7 @@ def build_report(bench, context, capacity, memory, meta, capacity2=(), runner=No
     lines.append(table(["target", "measured", ""], trows))
     lines.append("")
     lines.append(
-        f"The goals are issue 17's; measured on {machine_name(m, context)}, shared with other engineers' builds "
+        f"The targets are the ones this page tracks; measured on {machine_name(m, context)}, shared with other engineers' builds "
         f"and tests (load average {m.get('load', '?')} at the start), so a 1 kHz deadline met on one run may be "
         "missed on the next: the ratios, taken in one process one run after the other, are what carries over."
     )
