@@ -21,6 +21,7 @@ set(TOFU_SIM_SOURCES
   src/sim/integrators.cpp
   src/sim/reaction.cpp
   src/sim/solid.cpp
+  src/sim/solid_patch.cpp
   src/sim/solid_avx2.cpp
   src/sim/solid_avx512.cpp
   src/sim/spring_pass.cpp

@@ -11,6 +11,7 @@ add_executable(tofu_unit_tests
   unit/test_mesh_import.cpp
   unit/test_solid_material.cpp
   unit/test_solid_press.cpp
+  unit/test_solid_reuse.cpp
   unit/test_world_bad_input.cpp
   unit/test_world_cancel.cpp
   unit/test_world_cutting.cpp
@@ -27,6 +28,9 @@ add_executable(tofu_unit_tests
   unit/test_world_tool.cpp)
 target_link_libraries(tofu_unit_tests PRIVATE tofu::cpp GTest::gtest_main Eigen3::Eigen tofu_warnings)
 target_compile_definitions(tofu_unit_tests PRIVATE TOFU_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(TOFU_TEST_HOOKS)  # the library's TOFU_FRESH_SPRING_FORCES
+  set_source_files_properties(unit/test_solid_reuse.cpp PROPERTIES COMPILE_DEFINITIONS TOFU_TEST_HAVE_HOOKS=1)
+endif()
 gtest_discover_tests(tofu_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The capacity sweep's own logic, never its timings: at an unreachable rate

@@ -20,18 +20,11 @@ inline bool intact(const tofu_mesh& mesh, const uint8_t* alive, size_t t) {
 
 // Tets [first, last) one at a time, in order.
 void solid_pass_scalar(SolidPass& p, size_t first, size_t last) {
-  const TetLaw<double> law{p.mu, p.lambda, p.eta};
   for (size_t t = first; t < last; ++t) {
     if (!p.intact[t]) continue;
+    double f[4][3];
+    p.energy += solid_tet_forces(p, t, f);
     const uint32_t* n = p.corners + 4 * t;
-    double x[4][3], v[4][3], R[kRestEntries], f[4][3];
-    for (int c = 0; c < 4; ++c)
-      for (int i = 0; i < 3; ++i) {
-        x[c][i] = p.x[n[c] + i];
-        v[c][i] = p.viscous ? p.v[n[c] + i] : 0.0;
-      }
-    for (int k = 0; k < kRestEntries; ++k) R[k] = p.rest_shape[rest_index(t, k, kRestEntries)];
-    p.energy += tet_law(x, v, R, p.rest_volume[t], law, p.elastic, p.energy_wanted, p.viscous, f);
     for (int c = 0; c < 4; ++c)
       for (int i = 0; i < 3; ++i) p.out[n[c] + i] += f[c][i];
   }
@@ -120,17 +113,13 @@ double accumulate(const tofu_world& w, const double* x, const double* v, bool el
   }
   if (!elastic) return total;
   // The residual springs, in list order.
-  const double k_per_length = s.residual_stiffness_per_length;
   for (uint32_t e : s.residual) {
     if (!w.spring_alive[e]) continue;
     const size_t a = 3 * size_t(mesh.springs[2 * e]), b = 3 * size_t(mesh.springs[2 * e + 1]);
-    const double dx = x[b] - x[a], dy = x[b + 1] - x[a + 1], dz = x[b + 2] - x[a + 2];
-    const double len = std::sqrt(dx * dx + dy * dy + dz * dz), l0 = mesh.rest_lengths[e];
-    const double k = k_per_length * l0, stretch = len - l0;
-    const double scale = len > 0 ? k * stretch / len : 0.0;
-    out[a] += scale * dx, out[a + 1] += scale * dy, out[a + 2] += scale * dz;
-    out[b] -= scale * dx, out[b + 1] -= scale * dy, out[b + 2] -= scale * dz;
-    if (energy) total += 0.5 * k * stretch * stretch;
+    const ResidualForce r = residual_force(mesh, s, x, e);
+    out[a] += r.scale * r.dx, out[a + 1] += r.scale * r.dy, out[a + 2] += r.scale * r.dz;
+    out[b] -= r.scale * r.dx, out[b + 1] -= r.scale * r.dy, out[b + 2] -= r.scale * r.dz;
+    if (energy) total += r.energy;
   }
   return total;
 }
@@ -143,6 +132,27 @@ bool orphaned(const tofu_mesh& mesh, const SolidState& s, const uint8_t* alive, 
 }
 
 }  // namespace
+
+double solid_tet_forces(const SolidPass& p, size_t t, double f[4][3]) {
+  const TetLaw<double> law{p.mu, p.lambda, p.eta};
+  const uint32_t* n = p.corners + 4 * t;
+  double x[4][3], v[4][3], R[kRestEntries];
+  for (int c = 0; c < 4; ++c)
+    for (int i = 0; i < 3; ++i) {
+      x[c][i] = p.x[n[c] + i];
+      v[c][i] = p.viscous ? p.v[n[c] + i] : 0.0;
+    }
+  for (int k = 0; k < kRestEntries; ++k) R[k] = p.rest_shape[rest_index(t, k, kRestEntries)];
+  return tet_law(x, v, R, p.rest_volume[t], law, p.elastic, p.energy_wanted, p.viscous, f);
+}
+
+ResidualForce residual_force(const tofu_mesh& mesh, const SolidState& s, const double* x, uint32_t e) {
+  const size_t a = 3 * size_t(mesh.springs[2 * e]), b = 3 * size_t(mesh.springs[2 * e + 1]);
+  const double dx = x[b] - x[a], dy = x[b + 1] - x[a + 1], dz = x[b + 2] - x[a + 2];
+  const double len = std::sqrt(dx * dx + dy * dy + dz * dz), l0 = mesh.rest_lengths[e];
+  const double k = s.residual_stiffness_per_length * l0, stretch = len - l0;
+  return {len > 0 ? k * stretch / len : 0.0, dx, dy, dz, 0.5 * k * stretch * stretch};
+}
 
 SolidLaw solid_law(const tofu_material& m) {
   const double E = m.youngs_modulus, nu = m.poisson_ratio;
@@ -157,8 +167,10 @@ size_t SolidState::memory_bytes() const {
   return sizeof(SolidState) +
          (rest_shape.capacity() + rest_volume.capacity() + force.capacity() + stretch_limit2.capacity() +
           crush_limit2.capacity()) * sizeof(double) +
-         (corners.capacity() + spring_tet_offset.capacity() + spring_tets.capacity() + residual.capacity()) * sizeof(uint32_t) +
-         is_residual.capacity() + intact.capacity() +
+         (corners.capacity() + spring_tet_offset.capacity() + spring_tets.capacity() + residual.capacity() +
+          node_tet_offset.capacity() + node_tets.capacity() + patch_slot.capacity() + patch_tets.capacity() +
+          patch_nodes.capacity()) * sizeof(uint32_t) +
+         (is_residual.capacity() + intact.capacity() + patch_node.capacity()) + patch_forces.capacity() * sizeof(double) +
          chunks.capacity() * sizeof(SolidChunk) + chunk_sums.capacity() * sizeof(double);
 }
 
@@ -212,6 +224,7 @@ void create_solid(tofu_world& w) {
   std::vector<uint32_t> fill(s->spring_tet_offset.begin(), s->spring_tet_offset.end() - 1);
   for (size_t t = 0; t < tets; ++t)
     for (int k = 0; k < 6; ++k) s->spring_tets[fill[mesh.tet_springs[6 * t + k]]++] = uint32_t(t);
+  build_node_tets(*s, mesh);
   s->is_residual.assign(springs, 0);
   s->residual.reserve(springs);
   s->residual_stiffness_per_length = 0.1 * w.def.material.youngs_modulus;

@@ -103,6 +103,17 @@ struct SolidState {
   mutable std::vector<SolidChunk> chunks;
   mutable std::vector<double> chunk_sums;
   std::vector<uint32_t> spring_tet_offset, spring_tets;  // the tets of each spring (CSR)
+  // The tets of each node as 4 x tet + corner, in ascending tet order (CSR),
+  // for patch_solid_forces; empty on a mesh too large to number them so.
+  std::vector<uint32_t> node_tet_offset, node_tets;
+  // patch_solid_forces' scratch: per tet where its corner forces lie in
+  // patch_forces (kNoSlot while not evaluated), per node 1 while its sum is
+  // remade (2 when a body moved it), and the lists to clear them after.
+  static constexpr uint32_t kNoSlot = UINT32_MAX;
+  std::vector<uint32_t> patch_slot;
+  std::vector<uint8_t> patch_node;
+  std::vector<uint32_t> patch_tets, patch_nodes;
+  std::vector<double> patch_forces;  // 12 per evaluated tet
   // The residual springs: alive edges of no intact tet (derived from
   // spring_alive: refresh_residual_springs remakes the list after a rollback
   // or a load; cut_solid keeps it as edges break).
@@ -130,6 +141,30 @@ void compute_solid_forces(tofu_world& w, bool energy);
 // The same within a tick's substeps, where the tets' intact flags of the
 // tick's first pass still hold.
 void compute_solid_substep_forces(tofu_world& w);
+
+// The first substep's forces from the closing pass's, remade only at the
+// nodes whose tets a body moved a corner of (w.force_cache.moved()): the
+// same bits as compute_solid_substep_forces (sim/solid_patch.cpp).
+void patch_solid_forces(tofu_world& w);
+// Makes s.node_tet_offset and s.node_tets and the patch's scratch.
+void build_node_tets(SolidState& s, const tofu_mesh& mesh);
+
+// Whether the first substep starts from the closing pass's forces: always,
+// but in a build with TOFU_TEST_HOOKS while TOFU_FRESH_SPRING_FORCES is unset
+// (read at every call, so that a test can run both ways in one process).
+bool carry_solid_forces();
+
+// Tet t's corner forces f (elastic + viscous as p says) by the scalar law;
+// returns its elastic energy when p.energy_wanted. Every vector width gives
+// the same bits (sim/solid_pass_wide.h).
+double solid_tet_forces(const SolidPass& p, size_t t, double f[4][3]);
+
+// Residual spring e's force on its first node at x (its second node takes
+// minus that): scale * (dx, dy, dz), with its elastic energy.
+struct ResidualForce {
+  double scale, dx, dy, dz, energy;
+};
+ResidualForce residual_force(const tofu_mesh& mesh, const SolidState& s, const double* x, uint32_t e);
 
 // One substep of symplectic Euler on the solid's forces (the free and the
 // sliding nodes): v' = (v + h (f/m + g)) / (1 + h c/m), x' = x + h v'.

@@ -18,6 +18,7 @@
 
 #include "sim/guard.h"
 #include "sim/integrators.h"
+#include "sim/solid.h"
 #include "sim/spring_pass.h"
 
 namespace tofu {
@@ -50,11 +51,20 @@ void spring_forces_for_substep(tofu_world& w) {
     compute_spring_forces(w);
 }
 
+// The solid's element forces for a substep: the first of a tick mends the
+// closing pass's where bodies moved nodes.
+void solid_forces_for_substep(tofu_world& w) {
+  if (w.force_cache.current() && carry_solid_forces())
+    patch_solid_forces(w);
+  else
+    compute_solid_substep_forces(w);
+}
+
 // Step 3 once, with h = tau / substeps, by the world's integrator.
 tofu_status integrate_substep(tofu_world& w, const Integrator& integrator) {
   tofu_status s = TOFU_OK;
   if (w.solid) {  // the solid model: its elements' forces, then symplectic Euler
-    compute_solid_substep_forces(w);
+    solid_forces_for_substep(w);
     integrate_solid(w);
   } else {
     if (integrator.spring_pass) spring_forces_for_substep(w);
