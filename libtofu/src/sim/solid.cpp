@@ -146,6 +146,20 @@ double solid_tet_forces(const SolidPass& p, size_t t, double f[4][3]) {
   return tet_law(x, v, R, p.rest_volume[t], law, p.elastic, p.energy_wanted, p.viscous, f);
 }
 
+void solid_tets_forces(const SolidPass& p, const uint32_t* list, size_t count, double* forces) {
+  size_t done = 0;
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+  if (use_avx512()) done = solid_tets_avx512(p, list, count, forces);
+  if (use_avx2_fma()) done += solid_tets_avx2(p, list + done, count - done, forces + 12 * done);
+#endif
+  for (; done < count; ++done) {
+    double f[4][3];
+    solid_tet_forces(p, list[done], f);
+    for (int c = 0; c < 4; ++c)
+      for (int i = 0; i < 3; ++i) forces[12 * done + 3 * c + i] = f[c][i];
+  }
+}
+
 ResidualForce residual_force(const tofu_mesh& mesh, const SolidState& s, const double* x, uint32_t e) {
   const size_t a = 3 * size_t(mesh.springs[2 * e]), b = 3 * size_t(mesh.springs[2 * e + 1]);
   const double dx = x[b] - x[a], dy = x[b + 1] - x[a + 1], dz = x[b + 2] - x[a + 2];

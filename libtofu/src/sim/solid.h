@@ -65,6 +65,11 @@ struct SolidPass {
 // multiple of 4 (8)); each returns where the next narrower loop takes over.
 size_t solid_pass_avx2(SolidPass& p, size_t first, size_t last);    // solid_avx2.cpp
 size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last);  // solid_avx512.cpp
+// The same law over a list of tets, each one's corner forces to 12 doubles
+// of `forces` in list order (solid_tets_forces, solid.cpp, for the patch);
+// each returns how many it did, in whole packs.
+size_t solid_tets_avx2(const SolidPass& p, const uint32_t* list, size_t count, double* forces);
+size_t solid_tets_avx512(const SolidPass& p, const uint32_t* list, size_t count, double* forces);
 
 // A mesh of more than 2 kTetsPerChunk tets runs its element passes in
 // chunks of about this many, which the worker pool shares out
@@ -158,6 +163,9 @@ bool carry_solid_forces();
 // returns its elastic energy when p.energy_wanted. Every vector width gives
 // the same bits (sim/solid_pass_wide.h).
 double solid_tet_forces(const SolidPass& p, size_t t, double f[4][3]);
+// Every tet of list[0 .. count) so, into forces + 12 k for the k-th: the
+// widest vector loop the CPU has, then the narrower ones, then the scalar law.
+void solid_tets_forces(const SolidPass& p, const uint32_t* list, size_t count, double* forces);
 
 // Residual spring e's force on its first node at x (its second node takes
 // minus that): scale * (dx, dy, dz), with its elastic energy.

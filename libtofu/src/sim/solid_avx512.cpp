@@ -8,6 +8,9 @@
 
 namespace tofu {
 size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last) { return solid_pass_wide<Wide8>(p, first, last); }
+size_t solid_tets_avx512(const SolidPass& p, const uint32_t* list, size_t count, double* forces) {
+  return solid_tets_wide<Wide8>(p, list, count, forces);
+}
 
 }  // namespace tofu
 #endif

@@ -44,8 +44,10 @@ constexpr int kRestEntries = 7;
 //   H = -V D_s (mu M + eta M G M) - p/6 cof D_s.
 // (About a fifth fewer operations than through F and P, and three fewer
 // numbers a tet to load.)
+// Always inlined: the pass and the patch's list (sim/solid_pass_wide.h) both
+// call it, and a call out of the pass's loop costs it its registers.
 template <class T>
-T tet_law(const T x[4][3], const T v[4][3], const T R[kRestEntries], T V, const TetLaw<T>& law, bool elastic,
+[[gnu::always_inline]] inline T tet_law(const T x[4][3], const T v[4][3], const T R[kRestEntries], T V, const TetLaw<T>& law, bool elastic,
           bool energy_wanted, bool viscous, T f[4][3]) {
   const T zero = T(0.0), one = T(1.0), half = T(0.5), three = T(3.0), sixth = T(1.0 / 6.0);
   T d[3][3];  // d[k][i]: edge k (node k+1 - node 0), component i: column k of D_s

@@ -1,5 +1,6 @@
 // The solid model's pass over the tets, W::kLanes tets at a time
-// (sim/solid.h), for the units compiled for one instruction set each
+// (sim/solid.h), and the same law over a list of tets, for the units
+// compiled for one instruction set each
 // (solid_avx2.cpp: Wide4, solid_avx512.cpp: Wide8). It reads and sums in
 // the order of the scalar loop in solid.cpp, and the law is the same
 // template (sim/solid_law.h), so every width gives the same bits.
@@ -51,6 +52,46 @@ size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
     }
   }
   return t;
+}
+
+// The corner forces of tets list[0 .. count), L at a time, into
+// forces + 12 k for the k-th of the list (elastic and viscous as p says,
+// no energy): the tets a mend of the first substep needs (solid_patch.cpp).
+// Returns how many it did (whole packs); the lanes are independent, so each
+// tet's forces have the bits of the pass above.
+template <class W>
+size_t solid_tets_wide(const SolidPass& p, const uint32_t* list, size_t count, double* forces) {
+  constexpr int L = W::kLanes;
+  const TetLaw<W> law{W(p.mu), W(p.lambda), W(p.eta)};
+  size_t k = 0;
+  for (; k + L <= count; k += L) {
+    W x[4][3], v[4][3], R[kRestEntries], f[4][3];
+    for (int c = 0; c < 4; ++c) {
+      const double* at[L];
+      for (int j = 0; j < L; ++j) at[j] = p.x + p.corners[4 * size_t(list[k + j]) + c];
+      load_points(at, x[c]);
+      if (p.viscous) {
+        for (int j = 0; j < L; ++j) at[j] = p.v + p.corners[4 * size_t(list[k + j]) + c];
+        load_points(at, v[c]);
+      } else {
+        v[c][0] = v[c][1] = v[c][2] = W(0.0);
+      }
+    }
+    alignas(64) double entry[L];
+    for (int e = 0; e < kRestEntries; ++e) {
+      for (int j = 0; j < L; ++j) entry[j] = p.rest_shape[rest_index(list[k + j], e, kRestEntries)];
+      R[e] = W::load(entry);
+    }
+    for (int j = 0; j < L; ++j) entry[j] = p.rest_volume[list[k + j]];
+    tet_law(x, v, R, W::load(entry), law, p.elastic, false, p.viscous, f);
+    alignas(64) double fs[4][3][L];  // fs[c][i][j]
+    for (int c = 0; c < 4; ++c)
+      for (int i = 0; i < 3; ++i) f[c][i].store(fs[c][i]);
+    for (int j = 0; j < L; ++j)
+      for (int c = 0; c < 4; ++c)
+        for (int i = 0; i < 3; ++i) forces[12 * (k + j) + 3 * c + i] = fs[c][i][j];
+  }
+  return k;
 }
 
 }  // namespace

@@ -70,23 +70,21 @@ void patch_solid_forces(tofu_world& w) {
     if (alive[e] && (remade[a] == 2 || remade[b] == 2)) remake(a, 1), remake(b, 1);
   }
 
-  // Every intact tet of those nodes once, by the scalar law (the same bits
-  // as the vector passes).
+  // Every intact tet of those nodes once, listed first, then evaluated by
+  // the vector loops (each tet the same bits as in a full pass).
   const SolidPass pass{s.corners.data(), s.intact.data(), s.rest_shape.data(), s.rest_volume.data(),
                        w.positions.data(), w.velocities.data(), nullptr, s.law.mu, s.law.lambda, s.law.eta,
                        true, false, s.law.eta > 0};
   s.patch_tets.clear();
-  s.patch_forces.clear();
   for (uint32_t i : nodes)
     for (uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
       const uint32_t t = node_tets[k] >> 2;
       if (!s.intact[t] || s.patch_slot[t] != SolidState::kNoSlot) continue;
       s.patch_slot[t] = uint32_t(s.patch_tets.size());
       s.patch_tets.push_back(t);
-      double f[4][3];
-      solid_tet_forces(pass, t, f);
-      for (int c = 0; c < 4; ++c) s.patch_forces.insert(s.patch_forces.end(), f[c], f[c] + 3);
     }
+  s.patch_forces.resize(12 * s.patch_tets.size());
+  solid_tets_forces(pass, s.patch_tets.data(), s.patch_tets.size(), s.patch_forces.data());
 
   // The sums, as accumulate makes them: in tet order within a chunk, the
   // chunks in order (each chunk whose node range holds the node adds its
