@@ -59,7 +59,7 @@ void expect_same_bits(const PressEnd& carried, const PressEnd& fresh) {
   ASSERT_EQ(carried.x.size(), fresh.x.size());
   EXPECT_EQ(std::memcmp(carried.x.data(), fresh.x.data(), carried.x.size() * sizeof(double)), 0);
   EXPECT_EQ(std::memcmp(carried.v.data(), fresh.v.data(), carried.v.size() * sizeof(double)), 0);
-  EXPECT_EQ(carried.alive, fresh.alive);
+  EXPECT_TRUE(carried.alive == fresh.alive);
   EXPECT_EQ(std::memcmp(carried.tool_force, fresh.tool_force, sizeof carried.tool_force), 0);
 }
 
