@@ -15,6 +15,17 @@
 #include "sim/world.h"
 
 namespace tofu {
+namespace {
+
+size_t patch_tet_budget(size_t tets) { return tets / 8 + 8; }
+
+// Puts the patch's per-node and per-tet marks back to none.
+void clear_marks(SolidState& s) {
+  for (uint32_t i : s.patch_nodes) s.patch_node[i] = 0;
+  for (uint32_t t : s.patch_tets) s.patch_slot[t] = SolidState::kNoSlot;
+}
+
+}  // namespace
 
 void build_node_tets(SolidState& s, const tofu_mesh& mesh) {
   const size_t tets = mesh.tet_count(), nodes = mesh.node_count();
@@ -29,6 +40,11 @@ void build_node_tets(SolidState& s, const tofu_mesh& mesh) {
   for (size_t k = 0; k < 4 * tets; ++k) s.node_tets[fill[mesh.tets[k]]++] = uint32_t(k);  // k = 4 tet + corner
   s.patch_slot.assign(tets, SolidState::kNoSlot);
   s.patch_node.assign(nodes, 0);
+  // Reserved whole, so a tick never allocates: past an eighth of the tets
+  // the patch gives way to a full pass, which is then about as cheap.
+  s.patch_nodes.reserve(nodes);
+  s.patch_tets.reserve(patch_tet_budget(tets));
+  s.patch_forces.reserve(12 * patch_tet_budget(tets));
 }
 
 bool carry_solid_forces() {
@@ -44,6 +60,7 @@ void patch_solid_forces(tofu_world& w) {
   SolidState& s = *w.solid;
   if (s.node_tets.empty()) {
     compute_solid_substep_forces(w);
+    w.force_cache.mark_current();
     return;
   }
   const uint32_t* offset = s.node_tet_offset.data();
@@ -80,6 +97,12 @@ void patch_solid_forces(tofu_world& w) {
     for (uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
       const uint32_t t = node_tets[k] >> 2;
       if (!s.intact[t] || s.patch_slot[t] != SolidState::kNoSlot) continue;
+      if (s.patch_tets.size() == s.patch_tets.capacity()) {  // too many: a full pass
+        clear_marks(s);
+        compute_solid_substep_forces(w);
+        w.force_cache.mark_current();
+        return;
+      }
       s.patch_slot[t] = uint32_t(s.patch_tets.size());
       s.patch_tets.push_back(t);
     }
@@ -132,8 +155,7 @@ void patch_solid_forces(tofu_world& w) {
     }
   }
 
-  for (uint32_t i : nodes) remade[i] = 0;
-  for (uint32_t t : s.patch_tets) s.patch_slot[t] = SolidState::kNoSlot;
+  clear_marks(s);
   w.force_cache.mark_current();
 }
 
