@@ -60,16 +60,20 @@ struct CoverageShare {
     for (size_t i = 0; i < size; ++i)
       if (shared[i] > __start___sancov_cntrs[i]) __start___sancov_cntrs[i] = shared[i];
   }
-  static void clear_death_callback() {
-    CoverageShare::clear_death_callback();
-  }
 };
+
+// In the child: a sanitizer report ends it with exit status 1, nothing more.
+// (Left set, libFuzzer's callback wrote each input the child died on as a
+// crash- artifact of the fuzzer, though the host lived on.)
+void clear_death_callback() {
+  if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
+}
 #else
 struct CoverageShare {  // no coverage counters outside the fuzz build
   void save() const {}
   void merge() const {}
-  static void clear_death_callback() {}
 };
+void clear_death_callback() {}
 #endif
 
 constexpr uint32_t kMagic = 0x75666f74;  // "tofu": the child's report is complete
@@ -107,7 +111,7 @@ uint64_t mapped_bytes() {
 
 [[noreturn]] void child(int fd, uint64_t image_bytes, const std::function<uint64_t(std::string*)>& read,
                         const CoverageShare& cov) {
-  CoverageShare::clear_death_callback();
+  clear_death_callback();
   // A crash must end this process, whatever handlers the host installed.
   for (int s : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGTRAP, SIGSYS, SIGXCPU, SIGALRM}) signal(s, SIG_DFL);
   sigset_t unblock;
