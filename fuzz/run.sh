@@ -11,8 +11,8 @@
 # its whole time, and every distinct finding is saved.
 #
 # Each target <t> reads its seeds (copied into BUILD/fuzz/seeds/<t>/ from
-# tests/data, examples/scenes, tests/scene/data, tests/bad_inputs, fuzz/seeds
-# and the files tofu_fuzz_make_seeds writes) and grows its own corpus in
+# tests/data, examples/scenes, tests/scene/data, tests/bad_inputs, fuzz/seeds,
+# fuzz/regressions/<t> and the files tofu_fuzz_make_seeds writes) and grows its own corpus in
 # BUILD/fuzz/corpus/<t>/. A crash, leak, timeout or violated invariant is
 # saved as BUILD/fuzz/artifacts/<t>/crash-* (or leak-, timeout-, oom-);
 # the log is BUILD/fuzz/logs/<t>.log. One line per target goes to
@@ -77,6 +77,14 @@ copy_seeds fuzz_device_config "$src"/fuzz/seeds/device_config/* "$bad"/device_co
   "$work/seeds/generated/device_replay.json"
 copy_seeds fuzz_checkpoint "$work"/seeds/generated/checkpoint/* "$bad"/checkpoint/*
 copy_seeds fuzz_recording "$work"/seeds/generated/recording/* "$bad"/recording/*
+# The inputs of past findings (fuzz/regressions/<target>/) are seeds too: libFuzzer
+# runs every seed first, as it runs its own inputs, so a finding that comes back
+# is caught at once (a crash- or oom- artifact, or the RSS limit).
+for t in "${targets[@]}"; do
+  for f in "$src"/fuzz/regressions/"$t"/*; do
+    [ -f "$f" ] && [ -d "$work/seeds/$t" ] && cp "$f" "$work/seeds/$t/"
+  done
+done
 
 dict_of() {
   case "$1" in

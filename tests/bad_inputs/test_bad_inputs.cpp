@@ -260,6 +260,7 @@ std::string make_generated(const std::string& kind, const std::string& name) {
   if (name == "truncated_header") return copy_file(valid, out, 100), out;
   if (name == "truncated_half") return copy_file(valid, out, size / 2), out;
   if (name == "truncated_last_byte") return copy_file(valid, out, size - 1), out;
+  if (name == "truncated_to_a_fifth") return copy_file(valid, out, size / 5), out;
   if (name == "damaged_frame_chunk") {  // a killed writer's: garbage over the last frame's compressed positions
     haddr_t at = HADDR_UNDEF;
     hsize_t bytes = 0;

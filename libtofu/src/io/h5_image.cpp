@@ -58,7 +58,16 @@ Image load_image(const std::string& path, bool fill_cut_end) {
   if (!has_signature(im.bytes)) raise(TOFU_E_PARSE, path + ": not an HDF5 file (or truncated before its header)");
   if (fill_cut_end) {
     const uint64_t end = stored_end_of_file(im.bytes);
-    if (end > im.bytes.size() && end <= kMaxImageBytes) {
+    if (end > im.bytes.size()) {
+      // The zeros are allocated and written: a few damaged header bytes
+      // must not make a small file cost gigabytes.
+      if (end > kMaxImageBytes)
+        raise(TOFU_E_PARSE, path + ": its header records a length of " + std::to_string(end) + " bytes, more than the " +
+                                std::to_string(kMaxImageBytes >> 20) + " MiB this library reads into memory (damaged?)");
+      if (end > kMaxCutShortFactor * size)
+        raise(TOFU_E_PARSE, path + ": its header records a length of " + std::to_string(end) + " bytes, more than " +
+                                std::to_string(kMaxCutShortFactor) + " x the " + std::to_string(size) +
+                                " it has (damaged, or cut to less than a quarter of its length)");
       im.missing_bytes = end - im.bytes.size();
       im.bytes.resize(size_t(end), 0);
     }

@@ -15,6 +15,10 @@ namespace tofu::h5 {
 // Larger files are refused before anything is allocated for them.
 constexpr uint64_t kMaxImageBytes = uint64_t(4) << 30;
 
+// A file cut short is filled up to at most this many times its own size:
+// one whose header records a larger end is refused as damaged.
+constexpr uint64_t kMaxCutShortFactor = 4;
+
 struct Image {
   std::string path;
   std::vector<unsigned char> bytes;
@@ -27,7 +31,8 @@ struct Image {
 // short) is filled with zeros up to it, so that libhdf5 opens it at all and
 // what lay in the lost bytes fails to read (a recording's frames: deflate
 // refuses zeros; never for a checkpoint, whose contiguous data would read
-// as zeros).
+// as zeros). A recorded end past kMaxCutShortFactor x the file's size is
+// TOFU_E_PARSE, before anything is allocated for it.
 Image load_image(const std::string& path, bool fill_cut_end = false);
 
 // Opens the image read-only without copying it (the core driver reads the
