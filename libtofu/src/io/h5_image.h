@@ -32,7 +32,8 @@ struct Image {
 // what lay in the lost bytes fails to read (a recording's frames: deflate
 // refuses zeros; never for a checkpoint, whose contiguous data would read
 // as zeros). A recorded end past kMaxCutShortFactor x the file's size is
-// TOFU_E_PARSE, before anything is allocated for it.
+// TOFU_E_PARSE before any zeros are allocated (the file's own bytes are read
+// first).
 Image load_image(const std::string& path, bool fill_cut_end = false);
 
 // Opens the image read-only without copying it (the core driver reads the
