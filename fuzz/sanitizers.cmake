@@ -21,7 +21,10 @@ if(NOT EXISTS ${TOFU_FUZZ_LIBFUZZER})
   message(FATAL_ERROR "libFuzzer not found at ${TOFU_FUZZ_LIBFUZZER} (Debian: libclang-rt-14-dev)")
 endif()
 set(TOFU_FUZZ_SANITIZERS "address,undefined")
+# Warnings are not errors in this build (clang warns about more than gcc),
+# but a function that only calls itself is: clang drops such a call, and
+# one in the fuzz-only code of io/h5_isolate.cpp went unseen that way.
 add_compile_options(-fsanitize=fuzzer-no-link,${TOFU_FUZZ_SANITIZERS} -fno-sanitize-recover=undefined
-                    -fno-omit-frame-pointer -g)
+                    -fno-omit-frame-pointer -g -Werror=infinite-recursion)
 add_link_options(-fsanitize=${TOFU_FUZZ_SANITIZERS} -shared-libsan "LINKER:-rpath,${TOFU_FUZZ_RUNTIME_DIR}")
 message(STATUS "fuzz build: ASan+UBSan+libFuzzer coverage everywhere; runtime ${TOFU_FUZZ_RUNTIME_DIR}")
