@@ -77,7 +77,7 @@ asan: deps
 
 # libFuzzer targets (fuzz/, docs/reliability.md), clang with ASan+UBSan on the
 # library, the plugins and the targets, in build-fuzz/:
-#   make fuzz        each target for FUZZ_RUNS inputs (CI)
+#   make fuzz        each target for FUZZ_RUNS inputs (a short run of fixed work; not in .ci/run)
 #   make fuzz-long   each target for FUZZ_TIME seconds, FUZZ_PARALLEL at a time
 # Findings: build-fuzz/fuzz/artifacts/<target>/, a table in build-fuzz/fuzz/summary.tsv.
 FUZZ_RUNS ?= 2000

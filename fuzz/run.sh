@@ -3,7 +3,7 @@
 #
 #   fuzz/run.sh [--parallel N] [--keep-going] [--only t1,t2] BUILD_DIR [libFuzzer flags...]
 #
-#   make fuzz       -> fuzz/run.sh build-fuzz -runs=2000          (CI: fixed work)
+#   make fuzz       -> fuzz/run.sh build-fuzz -runs=2000          (fixed work)
 #   make fuzz-long  -> fuzz/run.sh --parallel 2 --keep-going build-fuzz -max_total_time=600
 #
 # --keep-going runs libFuzzer in fork mode (-fork=1 -ignore_crashes=1
