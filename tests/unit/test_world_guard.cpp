@@ -45,6 +45,27 @@ void expect_same(const State& a, const State& b) {
   EXPECT_EQ(a.report.kinetic_energy, b.report.kinetic_energy);
 }
 
+// The paper model at three times its stable step, with no ground and no
+// gravity: a small kick then grows into a blow-up the guard refuses.
+tofu_world_def blow_up_def(const tofu_mesh* mesh) {
+  tofu_world_def def = tofu_world_def_paper();
+  def.material.damping_alpha = 0.05;
+  def.features &= ~uint32_t(TOFU_FEATURE_GROUND);
+  def.gravity[1] = 0;
+  WorldPtr probe = make_world(mesh, def);
+  double limit = 0;
+  EXPECT_EQ(tofu_world_stable_time_step(probe.get(), &limit), TOFU_OK);
+  def.time_step = 3 * limit;
+  return def;
+}
+
+// Velocities of 0.1 mm/s or less, the same for every world of the mesh.
+std::vector<double> small_kick(const tofu_world* w) {
+  std::vector<double> kick(3 * tofu_world_node_count(w));
+  for (size_t i = 0; i < kick.size(); ++i) kick[i] = 1e-4 * std::sin(1.7 * double(i));
+  return kick;
+}
+
 // Steps until refused; returns the refused tick's status with the state
 // just before it in *before.
 tofu_status run_until_refused(tofu_world* w, const tofu_mesh* m, State* before, int max_ticks) {
@@ -58,18 +79,9 @@ tofu_status run_until_refused(tofu_world* w, const tofu_mesh* m, State* before, 
 
 TEST(TickGuard, EnergyBlowUpIsRefusedAndRolledBack) {
   MeshPtr mesh = small_block();
-  tofu_world_def def = tofu_world_def_paper();
-  def.material.damping_alpha = 0.05;
-  def.features &= ~uint32_t(TOFU_FEATURE_GROUND);
-  def.gravity[1] = 0;
-  WorldPtr probe = make_world(mesh.get(), def);
-  double limit = 0;
-  ASSERT_EQ(tofu_world_stable_time_step(probe.get(), &limit), TOFU_OK);
-  def.time_step = 3 * limit;
+  const tofu_world_def def = blow_up_def(mesh.get());
   WorldPtr w = make_world(mesh.get(), def);
-  const size_t n3 = 3 * tofu_world_node_count(w.get());
-  std::vector<double> kick(n3);
-  for (size_t i = 0; i < n3; ++i) kick[i] = 1e-4 * std::sin(1.7 * double(i));
+  const std::vector<double> kick = small_kick(w.get());
   ASSERT_EQ(tofu_world_set_state(w.get(), nullptr, kick.data()), TOFU_OK);
   State before;
   ASSERT_EQ(run_until_refused(w.get(), mesh.get(), &before, 2000), TOFU_E_UNSTABLE);
@@ -87,21 +99,12 @@ TEST(TickGuard, EnergyBlowUpIsRefusedAndRolledBack) {
 // energies stay at zero.
 TEST(TickGuard, EnergyBlowUpIsRefusedWithTheEnergyFeatureOff) {
   MeshPtr mesh = small_block();
-  tofu_world_def def = tofu_world_def_paper();
-  def.material.damping_alpha = 0.05;
-  def.features &= ~uint32_t(TOFU_FEATURE_GROUND);
-  def.gravity[1] = 0;
-  WorldPtr probe = make_world(mesh.get(), def);
-  double limit = 0;
-  ASSERT_EQ(tofu_world_stable_time_step(probe.get(), &limit), TOFU_OK);
-  def.time_step = 3 * limit;
+  const tofu_world_def def = blow_up_def(mesh.get());
   tofu_world_def quiet = def;
   quiet.features &= ~uint32_t(TOFU_FEATURE_ENERGY);
   ASSERT_EQ(quiet.guard, 1u);  // on by default
   WorldPtr on = make_world(mesh.get(), def), off = make_world(mesh.get(), quiet);
-  const size_t n3 = 3 * tofu_world_node_count(on.get());
-  std::vector<double> kick(n3);
-  for (size_t i = 0; i < n3; ++i) kick[i] = 1e-4 * std::sin(1.7 * double(i));
+  const std::vector<double> kick = small_kick(on.get());
   ASSERT_EQ(tofu_world_set_state(on.get(), nullptr, kick.data()), TOFU_OK);
   ASSERT_EQ(tofu_world_set_state(off.get(), nullptr, kick.data()), TOFU_OK);
   State before_on, before_off;
@@ -122,20 +125,11 @@ TEST(TickGuard, EnergyBlowUpIsRefusedWithTheEnergyFeatureOff) {
 // 2000 ticks.
 TEST(TickGuard, GuardOffLetsTheBlowUpRun) {
   MeshPtr mesh = small_block();
-  tofu_world_def def = tofu_world_def_paper();
-  def.material.damping_alpha = 0.05;
-  def.features &= ~uint32_t(TOFU_FEATURE_GROUND);
-  def.gravity[1] = 0;
-  WorldPtr probe = make_world(mesh.get(), def);
-  double limit = 0;
-  ASSERT_EQ(tofu_world_stable_time_step(probe.get(), &limit), TOFU_OK);
-  def.time_step = 3 * limit;
+  const tofu_world_def def = blow_up_def(mesh.get());
   tofu_world_def unguarded = def;
   unguarded.guard = 0;
   WorldPtr on = make_world(mesh.get(), def), off = make_world(mesh.get(), unguarded);
-  const size_t n3 = 3 * tofu_world_node_count(on.get());
-  std::vector<double> kick(n3);
-  for (size_t i = 0; i < n3; ++i) kick[i] = 1e-4 * std::sin(1.7 * double(i));
+  const std::vector<double> kick = small_kick(on.get());
   ASSERT_EQ(tofu_world_set_state(on.get(), nullptr, kick.data()), TOFU_OK);
   ASSERT_EQ(tofu_world_set_state(off.get(), nullptr, kick.data()), TOFU_OK);
   State refused_at;
