@@ -77,10 +77,11 @@ asan: deps
 
 # libFuzzer targets (fuzz/, docs/reliability.md), clang with ASan+UBSan on the
 # library, the plugins and the targets, in build-fuzz/:
-#   make fuzz        each target for FUZZ_RUNS inputs (a short run of fixed work; not in .ci/run)
+#   make fuzz        each target for FUZZ_RUNS inputs from FUZZ_SEED (a short run of fixed work: .ci/run's)
 #   make fuzz-long   each target for FUZZ_TIME seconds, FUZZ_PARALLEL at a time
 # Findings: build-fuzz/fuzz/artifacts/<target>/, a table in build-fuzz/fuzz/summary.tsv.
 FUZZ_RUNS ?= 2000
+FUZZ_SEED ?= 1
 FUZZ_TIME ?= 600
 FUZZ_PARALLEL ?= 2
 FUZZ_ARGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOFU_BUILD_FUZZ=ON -DTOFU_BUILD_TESTS=OFF \
@@ -91,7 +92,7 @@ fuzz-build: deps
 	  || { cat build-fuzz.configure.log; exit 1; }
 	@cmake --build build-fuzz -j$(JOBS) > build-fuzz.build.log 2>&1 || { tail -40 build-fuzz.build.log; exit 1; }
 fuzz: fuzz-build
-	@fuzz/run.sh build-fuzz -runs=$(FUZZ_RUNS)
+	@fuzz/run.sh build-fuzz -runs=$(FUZZ_RUNS) -seed=$(FUZZ_SEED)
 fuzz-long: fuzz-build
 	@fuzz/run.sh --parallel $(FUZZ_PARALLEL) --keep-going build-fuzz -max_total_time=$(FUZZ_TIME)
 
