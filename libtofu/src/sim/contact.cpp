@@ -22,6 +22,7 @@
 #include <cmath>
 
 #include "sim/spring_law.h"
+#include "sim/spring_pass.h"
 #include "sim/world.h"
 
 namespace tofu {
@@ -66,10 +67,40 @@ double local_energy(const tofu_world& w, uint32_t i) {
   return e;
 }
 
+// Eq 5's sum at node i from the stored forces that the last closing pass
+// left, instead of afresh: false when they are not those of the positions
+// (the cache is not current, or a body moved an end of one of its springs
+// earlier in this tick). The same bits as spring_force_at: the same live
+// springs in the same order, and each term the same, since a record is
+// scale d with d = x_b - x_a, and spring_force_at's d, from the node to the
+// other end, is exactly -d at a second end.
+bool stored_spring_force_at(const tofu_world& w, uint32_t i, Eigen::Vector3d& f) {
+  const ForceCache& cache = w.force_cache;
+  if (!cache.current() || !carry_spring_forces() || cache.is_moved(i)) return false;
+  const tofu_mesh& mesh = *w.mesh;
+  const double* force = w.spring_force.data();
+  f.setZero();
+  for (uint32_t j = mesh.node_spring_offset[i]; j < mesh.node_spring_offset[i + 1]; ++j) {
+    const uint32_t slot = mesh.node_spring_slot[j];
+    if (!w.spring_alive[slot >> 1]) continue;
+    if (cache.is_moved(mesh.springs[slot ^ 1])) return false;
+    const double* r = force + 4 * size_t(slot >> 1);
+    const Eigen::Vector3d term(r[0], r[1], r[2]);
+    if (slot & 1)
+      f -= term;
+    else
+      f += term;
+  }
+  return true;
+}
+
 // The object's force on node i: its springs' (eq 5) in the paper model, its
 // elements' in the solid model (sim/solid.h).
 Eigen::Vector3d elastic_force_at(const tofu_world& w, uint32_t i) {
-  if (!w.solid) return spring_force_at(w, i);
+  if (!w.solid) {
+    Eigen::Vector3d f;
+    return stored_spring_force_at(w, i, f) ? f : spring_force_at(w, i);
+  }
   const double* f = &w.solid->force[3 * size_t(i)];
   return {f[0], f[1], f[2]};
 }

@@ -57,29 +57,32 @@ tofu_status check_finite(const tofu_world& w, uint64_t tick) {
 tofu_status check_flying_off(const tofu_world& w, uint64_t tick) {
   const size_t n = w.hold.size();
   const double* v = w.velocities.data();
-  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  size_t lo_at[3] = {0, 0, 0}, hi_at[3] = {0, 0, 0};
-  bool any = false;
+  const uint8_t* hold = w.hold.data();
+  // The bounds alone first, by min and max without branches on the values
+  // (every tick); the nodes at the bounds only for the message.
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (size_t i = 0; i < n; ++i) {
-    if (w.hold[i] != kFree) continue;
-    for (int d = 0; d < 3; ++d) {
-      const double c = v[3 * i + d];
-      if (!any || c < lo[d]) lo[d] = c, lo_at[d] = i;
-      if (!any || c > hi[d]) hi[d] = c, hi_at[d] = i;
-    }
-    any = true;
+    if (hold[i] != kFree) continue;
+    for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], v[3 * i + d]), hi[d] = std::max(hi[d], v[3 * i + d]);
   }
+  if (!(lo[0] <= hi[0])) return TOFU_OK;  // no free node
   const double spread = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
   if (spread * w.def.time_step <= w.object_size) return TOFU_OK;
   int axis = 0;
   for (int d = 1; d < 3; ++d)
     if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
+  size_t lo_at = 0, hi_at = 0;  // the first free node at each bound
+  for (size_t i = n; i-- > 0;) {
+    if (hold[i] != kFree) continue;
+    if (v[3 * i + axis] == lo[axis]) lo_at = i;
+    if (v[3 * i + axis] == hi[axis]) hi_at = i;
+  }
   return fail(TOFU_E_UNSTABLE, "tick %llu rejected and rolled back: the state flies apart: the free nodes' velocities "
               "spread over %g m/s (node %zu at %g m/s and node %zu at %g m/s along %c), which would move parts of "
               "the object apart by %g m in one tick of %g s, more than its size %g m: the integration ran away "
               "(shorten time_step, soften the material or add damping)",
-              (unsigned long long)tick, spread, hi_at[axis], hi[axis], lo_at[axis], lo[axis], "XYZ"[axis],
+              (unsigned long long)tick, spread, hi_at, hi[axis], lo_at, lo[axis], "XYZ"[axis],
               spread * w.def.time_step, w.def.time_step, w.object_size);
 }
 
