@@ -118,6 +118,45 @@ TEST(TickGuard, EnergyBlowUpIsRefusedWithTheEnergyFeatureOff) {
   EXPECT_EQ(report_of(off.get()).potential_energy, 0.0);
 }
 
+// The blow-up with the ground, gravity and the stick pressing into the top,
+// on one and on three substeps: the exponential integrator writes the
+// rollback copy as it goes (the contacts the held nodes' start, its first
+// node pass the free nodes'), and the refused tick still leaves the state,
+// the contacts included, exactly as it was.
+TEST(TickGuard, BlowUpWithHeldNodesIsRolledBackExactly) {
+  MeshPtr mesh = small_block();
+  for (uint32_t substeps : {1u, 3u}) {
+    tofu_world_def def = tofu_world_def_paper();
+    def.material.damping_alpha = 0.05;
+    def.substeps = substeps;
+    WorldPtr probe = make_world(mesh.get(), def);
+    double limit = 0;
+    ASSERT_EQ(tofu_world_stable_time_step(probe.get(), &limit), TOFU_OK);
+    def.time_step = 5.5 * limit;  // refused after a few hundred ticks, the stick and the ground holding nodes
+    WorldPtr w = make_world(mesh.get(), def);
+    const std::vector<double> x = positions_of(w.get());
+    double top = -HUGE_VAL;
+    for (size_t i = 1; i < x.size(); i += 3) top = std::max(top, x[i]);
+    const tofu_tool_def stick = tofu_tool_round_stick();
+    ASSERT_EQ(tofu_world_set_tool(w.get(), &stick), TOFU_OK);
+    const double pos[3] = {0, top - 0.001, 0};
+    ASSERT_EQ(tofu_world_set_tool_pose(w.get(), pos, nullptr), TOFU_OK);
+    const std::vector<double> kick = small_kick(w.get());
+    ASSERT_EQ(tofu_world_set_state(w.get(), nullptr, kick.data()), TOFU_OK);
+    State before;
+    ASSERT_EQ(run_until_refused(w.get(), mesh.get(), &before, 2000), TOFU_E_UNSTABLE) << "substeps " << substeps;
+    EXPECT_GT(before.report.contact_count, 0u) << "substeps " << substeps;  // the stick holds nodes
+    EXPECT_GT(before.report.ground_contact_count, 0u) << "substeps " << substeps;
+    const State after = state_of(w.get(), mesh.get());
+    expect_same(after, before);
+    EXPECT_EQ(after.report.contact_count, before.report.contact_count);
+    EXPECT_EQ(after.report.ground_contact_count, before.report.ground_contact_count);
+    // Refused again from there: nothing changes.
+    EXPECT_EQ(tofu_world_step(w.get(), 1), TOFU_E_UNSTABLE);
+    expect_same(state_of(w.get(), mesh.get()), before);
+  }
+}
+
 // With tofu_world_def.guard 0 nothing is tested or rolled back: the run
 // above, unguarded, follows the guarded one bit for bit up to the tick the
 // guard refuses, then goes through it (TOFU_OK) although its energy grows

@@ -7,7 +7,9 @@
 #if defined(__AVX2__)
 namespace tofu {
 
-void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last) { integrate_nodes<Wide4>(w, first, last); }
+void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last, const RollbackCopy& keep) {
+  integrate_nodes<Wide4>(w, first, last, keep);
+}
 
 }  // namespace tofu
 #endif
