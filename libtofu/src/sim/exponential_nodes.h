@@ -6,6 +6,7 @@
 // additions per component in the same order, so the same bits.
 #pragma once
 
+#include "sim/node_energy.h"
 #include "sim/spring_pass.h"
 
 namespace tofu {
@@ -15,7 +16,10 @@ namespace tofu {
 // a unit built with -mavx2 sees tofu_world's members past its Eigen ones
 // (the tool's pose onwards) at other offsets, so the AVX2 unit reads only
 // the members before them.
-void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last, const RollbackCopy& keep);  // integrate_exponential_avx2.cpp
+// `energy`: the nodes' energies to sum at the final state (the last substep
+// of a tick, on one thread, in node order), or null.
+void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last, const RollbackCopy& keep,
+                          NodeEnergySums* energy);  // integrate_exponential_avx2.cpp
 
 namespace {
 
@@ -23,7 +27,7 @@ namespace {
 // followed by a vector load of the next node's overlapping 32 bytes would
 // stall on every node.
 template <class T>
-void integrate_nodes(tofu_world& w, size_t first, size_t last, const RollbackCopy& keep) {
+void integrate_nodes(tofu_world& w, size_t first, size_t last, const RollbackCopy& keep, NodeEnergySums* energy) {
   double* x = w.positions.data();
   double* v = w.velocities.data();
   const double* mass = w.masses.data();
@@ -39,7 +43,10 @@ void integrate_nodes(tofu_world& w, size_t first, size_t last, const RollbackCop
   double* keep_x = keep.x;
   double* keep_v = keep.v;
   for (size_t i = first; i < last; ++i) {
-    if (hold[i] == kStuck) continue;  // carried by its body for the whole tick
+    if (hold[i] == kStuck) {  // carried by its body for the whole tick
+      if (energy) energy->add(i, mass[i], x + 3 * i, v + 3 * i, g);
+      continue;
+    }
     alignas(32) double f[4];
     Pack<T>::store_record(f, node_force_row<T>(rows, i, mass[i], g));
     if (keep_x && hold[i] == kFree)
@@ -49,6 +56,7 @@ void integrate_nodes(tofu_world& w, size_t first, size_t last, const RollbackCop
       x[3 * i + d] += vp * to_x[i] + f[d] * f_to_x[i];
       v[3 * i + d] = vp * decay[i] + f[d] * f_to_v[i];
     }
+    if (energy) energy->add(i, mass[i], x + 3 * i, v + 3 * i, g);
   }
 }
 

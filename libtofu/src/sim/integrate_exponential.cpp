@@ -54,12 +54,15 @@ void integrate_part(void* context, unsigned part, unsigned parts) {
   tofu_world& w = *static_cast<tofu_world*>(context);
   const size_t n = w.masses.size(), first = n * part / parts, last = n * (part + 1) / parts;
   const RollbackCopy keep = w.guard.pending;
+  // The energies in node order: only when one part holds every node.
+  NodeEnergySums* energy = parts == 1 ? w.last_pass_energy : nullptr;
 #if defined(TOFU_HAVE_AVX2_KERNEL)
   if (use_avx2())
-    integrate_nodes_avx2(w, first, last, keep);
+    integrate_nodes_avx2(w, first, last, keep, energy);
   else
 #endif
-    integrate_nodes<double>(w, first, last, keep);
+    integrate_nodes<double>(w, first, last, keep, energy);
+  if (energy) energy->summed = true;
 }
 
 }  // namespace

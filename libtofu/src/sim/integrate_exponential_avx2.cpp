@@ -7,8 +7,9 @@
 #if defined(__AVX2__)
 namespace tofu {
 
-void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last, const RollbackCopy& keep) {
-  integrate_nodes<Wide4>(w, first, last, keep);
+void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last, const RollbackCopy& keep,
+                          NodeEnergySums* energy) {
+  integrate_nodes<Wide4>(w, first, last, keep, energy);
 }
 
 }  // namespace tofu
