@@ -172,7 +172,6 @@ bool hold_contact(tofu_world& w, Contact& c, const Pose& tool_from, const Fricti
 // friction cone of the force the node felt before the body reached it.
 void add_contact(tofu_world& w, Contact c, const Eigen::Vector3d& x_new, const Eigen::Vector3d& body_velocity,
                  const Friction& mu) {
-  guard_keep_node(w, c.node);  // before its body moves it
   if (!w.solid) {
     set_node(w, c.node, x_new, body_velocity);
   } else {
@@ -287,7 +286,6 @@ void update_contacts(tofu_world& w, const Pose& tool_from) {
   const Friction mu = friction_of(w);
   size_t kept = 0;
   for (Contact& c : w.contacts) {
-    if (c.hold != kFree) guard_keep_node(w, c.node);  // before its body moves it
     const bool keep = c.hold != kFree && hold_contact(w, c, tool_from, mu);
     w.hold[c.node] = keep ? c.hold : kFree;
     if (keep) w.contacts[kept++] = c;

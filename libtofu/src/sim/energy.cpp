@@ -3,26 +3,29 @@
 // k (l - l0)^2/2 over live springs + gravity -m g.x (zero at the origin).
 #include <cmath>
 
-#include "sim/node_energy.h"
 #include "sim/spring_law.h"
 #include "sim/world.h"
 
 namespace tofu {
 
-void update_energy(tofu_world& w, double elastic, const NodeEnergySums* summed) {
+void update_energy(tofu_world& w, double elastic) {
   const tofu_mesh& mesh = *w.mesh;
   const size_t n = w.masses.size(), s = mesh.spring_count();
   const double* x = w.positions.data();
   const double* v = w.velocities.data();
   const double* g = w.def.gravity;
-  NodeEnergySums nodes;
-  if (summed && summed->summed) {
-    nodes = *summed;
-  } else {
-    for (size_t i = 0; i < n; ++i) nodes.add(i, w.masses[i], x + 3 * i, v + 3 * i, g);
+  // Four interleaved partial sums (node i into sum i % 4), added in a fixed
+  // order: the same bits every run, without one long chain of dependent adds.
+  double kinetic_lanes[4] = {0, 0, 0, 0}, potential_lanes[4] = {0, 0, 0, 0};
+  for (size_t i = 0; i < n; ++i) {
+    const double m = w.masses[i];
+    const double* vi = v + 3 * i;
+    const double* xi = x + 3 * i;
+    kinetic_lanes[i & 3] += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
+    potential_lanes[i & 3] -= m * (g[0] * xi[0] + g[1] * xi[1] + g[2] * xi[2]);
   }
-  const double kinetic = nodes.kinetic_total();
-  double potential = nodes.potential_total();
+  const double kinetic = (kinetic_lanes[0] + kinetic_lanes[1]) + (kinetic_lanes[2] + kinetic_lanes[3]);
+  double potential = (potential_lanes[0] + potential_lanes[1]) + (potential_lanes[2] + potential_lanes[3]);
   if (elastic < 0 && w.solid) {  // the solid's elastic energy comes from its element pass
     compute_solid_forces(w, true);
     elastic = w.solid->elastic_energy;

@@ -6,20 +6,11 @@
 // additions per component in the same order, so the same bits.
 #pragma once
 
-#include "sim/node_energy.h"
 #include "sim/spring_pass.h"
 
 namespace tofu {
 
-// `keep`: the guard's rollback copy to write the free nodes' start into
-// (the first substep of a tick), or null. Passed in, not read from w.guard:
-// a unit built with -mavx2 sees tofu_world's members past its Eigen ones
-// (the tool's pose onwards) at other offsets, so the AVX2 unit reads only
-// the members before them.
-// `energy`: the nodes' energies to sum at the final state (the last substep
-// of a tick, on one thread, in node order), or null.
-void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last, const RollbackCopy& keep,
-                          NodeEnergySums* energy);  // integrate_exponential_avx2.cpp
+void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last);  // integrate_exponential_avx2.cpp
 
 namespace {
 
@@ -27,7 +18,7 @@ namespace {
 // followed by a vector load of the next node's overlapping 32 bytes would
 // stall on every node.
 template <class T>
-void integrate_nodes(tofu_world& w, size_t first, size_t last, const RollbackCopy& keep, NodeEnergySums* energy) {
+void integrate_nodes(tofu_world& w, size_t first, size_t last) {
   double* x = w.positions.data();
   double* v = w.velocities.data();
   const double* mass = w.masses.data();
@@ -38,25 +29,15 @@ void integrate_nodes(tofu_world& w, size_t first, size_t last, const RollbackCop
   const uint8_t* hold = w.hold.data();
   const double g[3] = {w.def.gravity[0], w.def.gravity[1], w.def.gravity[2]};
   const SpringRows rows = spring_rows(w);
-  // The guard's rollback copy of the free nodes (the contacts wrote the
-  // held ones'): sim/guard.h.
-  double* keep_x = keep.x;
-  double* keep_v = keep.v;
   for (size_t i = first; i < last; ++i) {
-    if (hold[i] == kStuck) {  // carried by its body for the whole tick
-      if (energy) energy->add(i, mass[i], x + 3 * i, v + 3 * i, g);
-      continue;
-    }
+    if (hold[i] == kStuck) continue;  // carried by its body for the whole tick
     alignas(32) double f[4];
     Pack<T>::store_record(f, node_force_row<T>(rows, i, mass[i], g));
-    if (keep_x && hold[i] == kFree)
-      for (int d = 0; d < 3; ++d) keep_x[3 * i + d] = x[3 * i + d], keep_v[3 * i + d] = v[3 * i + d];
     for (int d = 0; d < 3; ++d) {
       const double vp = v[3 * i + d];
       x[3 * i + d] += vp * to_x[i] + f[d] * f_to_x[i];
       v[3 * i + d] = vp * decay[i] + f[d] * f_to_v[i];
     }
-    if (energy) energy->add(i, mass[i], x + 3 * i, v + 3 * i, g);
   }
 }
 

@@ -151,23 +151,10 @@ void guard_restart(tofu_world& w) {
   w.guard.ledger.budget = w.guard.ledger.energy.kinetic + w.guard.ledger.energy.elastic;
 }
 
-namespace {
-// The node arrays the tick writes into the snapshot itself (RollbackCopy).
-bool written_by_tick(const tofu_world& w, const void* member) {
-  return w.guard.pending.x && (member == &w.positions || member == &w.velocities);
-}
-}  // namespace
-
 void guard_begin(tofu_world& w) {
   if (w.def.guard) {
     WorldState& s = *w.guard.before;
-    if (!w.solid && integrator_of(w).writes_rollback_copy) {
-      s.positions.resize(w.positions.size());  // once: the sizes never change
-      s.velocities.resize(w.velocities.size());
-      w.guard.pending = {s.positions.data(), s.velocities.data()};
-    }
-#define TOFU_SAVE_kTick(id, member) \
-  if (!written_by_tick(w, &w.member)) s.id = w.member;  // same sizes every tick: no allocation after the first
+#define TOFU_SAVE_kTick(id, member) s.id = w.member;  // same sizes every tick: no allocation after the first
 #define TOFU_SAVE_kAfter(id, member)
 #define TOFU_SAVE(id, path, member, width, since, tick, set) TOFU_SAVE_##tick(id, member)
     TOFU_WORLD_STATE(TOFU_SAVE)
@@ -178,15 +165,7 @@ void guard_begin(tofu_world& w) {
   w.guard.ledger.from_bodies = 0;
 }
 
-void guard_keep_node(tofu_world& w, uint32_t node) {
-  const RollbackCopy& copy = w.guard.pending;
-  if (!copy.x) return;
-  for (size_t k = 3 * size_t(node); k < 3 * size_t(node) + 3; ++k)
-    copy.x[k] = w.positions[k], copy.v[k] = w.velocities[k];
-}
-
 tofu_status guard_accept(tofu_world& w) {
-  w.guard.pending = {};  // written by now, whatever the integrator
   if (!w.def.guard) return TOFU_OK;
   const uint64_t tick = w.report.tick + 1;
   if (tofu_status s = check_finite(w, tick); s != TOFU_OK) return s;
@@ -196,7 +175,6 @@ tofu_status guard_accept(tofu_world& w) {
 }
 
 void guard_rollback(tofu_world& w) {
-  w.guard.pending = {};
   w.force_cache.invalidate();
   if (!w.def.guard) return;
   const WorldState& s = *w.guard.before;

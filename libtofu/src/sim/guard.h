@@ -42,23 +42,9 @@ struct WorldStateDeleter {
   void operator()(WorldState* s) const;
 };
 
-// Where the tick itself writes the snapshot's positions and velocities
-// (3 per node), instead of guard_begin copying them all before the tick:
-// the contacts the start of a held node before they move it
-// (guard_keep_node), the exponential integrator's first node pass that of
-// every free node as it overwrites it (sim/exponential_nodes.h). Every node
-// is then written once: held ones by the contacts, free ones by the pass.
-// Null outside that stretch of a tick, and for the integrators, the solid
-// model or the guard off, where guard_begin copies.
-struct RollbackCopy {
-  double* x = nullptr;
-  double* v = nullptr;
-};
-
 struct Guard {
   GuardLedger ledger;
   std::unique_ptr<WorldState, WorldStateDeleter> before;  // the tick's start
-  RollbackCopy pending;  // the part of `before` the tick writes, while it does
 };
 
 // At creation (the masses, the integrator and the contacts' room made):
@@ -77,9 +63,6 @@ bool guard_books_energy(const tofu_world& w);
 // puts the start back (with the guard off there is none to put back: the
 // world keeps what the failed tick left).
 void guard_begin(tofu_world& w);
-// Before a body moves a held node (contact.cpp): its start into the
-// pending rollback copy, if there is one.
-void guard_keep_node(tofu_world& w, uint32_t node);
 tofu_status guard_accept(tofu_world& w);
 void guard_rollback(tofu_world& w);
 

@@ -53,16 +53,12 @@ namespace {
 void integrate_part(void* context, unsigned part, unsigned parts) {
   tofu_world& w = *static_cast<tofu_world*>(context);
   const size_t n = w.masses.size(), first = n * part / parts, last = n * (part + 1) / parts;
-  const RollbackCopy keep = w.guard.pending;
-  // The energies in node order: only when one part holds every node.
-  NodeEnergySums* energy = parts == 1 ? w.last_pass_energy : nullptr;
 #if defined(TOFU_HAVE_AVX2_KERNEL)
   if (use_avx2())
-    integrate_nodes_avx2(w, first, last, keep, energy);
+    integrate_nodes_avx2(w, first, last);
   else
 #endif
-    integrate_nodes<double>(w, first, last, keep, energy);
-  if (energy) energy->summed = true;
+    integrate_nodes<double>(w, first, last);
 }
 
 }  // namespace
@@ -72,7 +68,6 @@ void integrate_exponential(tofu_world& w) {
     w.pool->run(integrate_part, &w);
   else
     integrate_part(&w, 0, 1);
-  w.guard.pending = {};  // the rollback copy is whole: later substeps leave it
   double* x = w.positions.data();
   double* v = w.velocities.data();
   const ExponentialConstants& k = w.exponential;

@@ -7,10 +7,7 @@
 #if defined(__AVX2__)
 namespace tofu {
 
-void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last, const RollbackCopy& keep,
-                          NodeEnergySums* energy) {
-  integrate_nodes<Wide4>(w, first, last, keep, energy);
-}
+void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last) { integrate_nodes<Wide4>(w, first, last); }
 
 }  // namespace tofu
 #endif

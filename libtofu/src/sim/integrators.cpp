@@ -42,7 +42,7 @@ const Integrator kIntegrators[] = {
     {TOFU_INTEGRATOR_EXPONENTIAL, "exponential", create_exponential,
      [](tofu_world& w) { integrate_exponential(w); return TOFU_OK; },
      /*spring_pass*/ true, /*solid_model*/ false, /*refused_past_stable_step*/ false, EnergyPolicy::kBudget,
-     exponential_map, /*writes_rollback_copy*/ true},
+     exponential_map},
     // Its true energy swings by a factor (1 + omega h/2)/(1 - omega h/2) in
     // a stable run, so no energy test holds it; past its stable step it only
     // multiplies round-off until the values explode while staying finite

@@ -43,10 +43,6 @@ struct Integrator {
   bool refused_past_stable_step;
   EnergyPolicy energy;
   StabilityMap stability;  // nullptr: unconditionally stable
-  // Its first substep of a tick writes the guard's rollback copy of the
-  // positions and velocities as it overwrites them (sim/guard.h,
-  // RollbackCopy), so the guard need not copy them before the tick.
-  bool writes_rollback_copy = false;
 };
 
 // The row of a tofu_integrator value, or nullptr when there is none.

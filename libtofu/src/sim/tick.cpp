@@ -18,7 +18,6 @@
 
 #include "sim/guard.h"
 #include "sim/integrators.h"
-#include "sim/node_energy.h"
 #include "sim/solid.h"
 #include "sim/spring_pass.h"
 
@@ -77,9 +76,8 @@ tofu_status integrate_substep(tofu_world& w, const Integrator& integrator) {
 
 // Step 4 and the energy in one pass over the springs, which for the
 // integrators of the spring pass also leaves the next tick's eq 5; returns
-// how many springs were cut. `nodes`: the nodes' energies, if the last
-// substep summed them.
-size_t closing_pass(tofu_world& w, const Integrator& integrator, const NodeEnergySums& nodes) {
+// how many springs were cut.
+size_t closing_pass(tofu_world& w, const Integrator& integrator) {
   const bool energy = energy_wanted(w);
   const bool cutting = w.def.features & TOFU_FEATURE_CUTTING;
   double elastic = -1.0;
@@ -96,7 +94,7 @@ size_t closing_pass(tofu_world& w, const Integrator& integrator, const NodeEnerg
     cut = r.cut;
     if (energy) elastic = r.elastic;
   }
-  if (energy) update_energy(w, elastic, &nodes);
+  if (energy) update_energy(w, elastic);
   return cut;
 }
 
@@ -118,20 +116,13 @@ tofu_status advance(tofu_world& w, Stopwatch& clock, StageTimes& times, size_t& 
   const Integrator& integrator = integrator_of(w);
   bool any_sliding = false;
   for (const Contact& c : w.contacts) any_sliding |= c.hold == kSliding;
-  // The last substep's node pass may sum the nodes' energies as it writes
-  // the final state, when nothing moves a node after it (no sliding
-  // contact) and the energy is wanted (the exponential integrator does).
-  NodeEnergySums nodes;
   for (uint32_t k = 0; k < w.def.substeps; ++k) {
-    if (k + 1 == w.def.substeps && !any_sliding && energy_wanted(w)) w.last_pass_energy = &nodes;
-    const tofu_status s = integrate_substep(w, integrator);
-    w.last_pass_energy = nullptr;
-    if (s != TOFU_OK) return s;
+    if (tofu_status s = integrate_substep(w, integrator); s != TOFU_OK) return s;
     if (any_sliding) project_sliding_contacts(w);
   }
   times.substeps = clock.lap();
 
-  cut = closing_pass(w, integrator, nodes);
+  cut = closing_pass(w, integrator);
   times.closing = clock.lap();
   return TOFU_OK;
 }

@@ -90,7 +90,6 @@ struct SpringGather {
 };
 
 struct VisibleSurface;  // sim/visible_surface.h
-struct NodeEnergySums;  // sim/node_energy.h
 
 }  // namespace tofu
 
@@ -120,9 +119,6 @@ struct tofu_world {
   // positions, and where bodies moved nodes since (sim/force_cache.h).
   tofu::ForceCache force_cache;
   tofu::ExponentialConstants exponential;  // TOFU_INTEGRATOR_EXPONENTIAL only
-  // Set by the tick for its last substep when that node pass may sum the
-  // nodes' energies (sim/node_energy.h): one thread, no sliding contact.
-  tofu::NodeEnergySums* last_pass_energy = nullptr;
   std::unique_ptr<tofu::ImplicitSolver, tofu::ImplicitSolverDeleter> implicit;  // _IMPLICIT_EULER only
   // Implicit Euler's warm start: the last substep's dv (3n), state (a
   // resumed run iterates as the straight one); empty for the others.
@@ -201,8 +197,7 @@ double largest_eigenvalue(size_t dimension, const std::function<void(const std::
 void update_reaction_force(tofu_world& w);
 // energy.cpp: kinetic + potential into the guard's ledger, and into the
 // report with TOFU_FEATURE_ENERGY; elastic < 0 means "sum the springs
-// here", else it was summed by the closing pass; `nodes`, when summed,
-// the nodes' share as the last node pass of the tick summed it.
-void update_energy(tofu_world& w, double elastic = -1.0, const NodeEnergySums* nodes = nullptr);
+// here", else it was summed by the closing pass.
+void update_energy(tofu_world& w, double elastic = -1.0);
 
 }  // namespace tofu
