@@ -119,10 +119,10 @@ TEST(TickGuard, EnergyBlowUpIsRefusedWithTheEnergyFeatureOff) {
 }
 
 // The blow-up with the ground, gravity and the stick pressing into the top,
-// on one and on three substeps: the exponential integrator writes the
-// rollback copy as it goes (the contacts the held nodes' start, its first
-// node pass the free nodes'), and the refused tick still leaves the state,
-// the contacts included, exactly as it was.
+// on one and on three substeps: the contacts move held nodes before the
+// substeps do (and read the stored forces for their friction), and the
+// refused tick still leaves the state, the contacts included, exactly as it
+// was.
 TEST(TickGuard, BlowUpWithHeldNodesIsRolledBackExactly) {
   MeshPtr mesh = small_block();
   for (uint32_t substeps : {1u, 3u}) {
