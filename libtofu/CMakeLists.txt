@@ -83,6 +83,11 @@ target_compile_definitions(tofu PRIVATE TOFU_BUILDING_LIBRARY)
 # vector intrinsics (plain vector arithmetic inside) where the target has FMA,
 # and the scalar loops differently, and the SIMD and scalar paths must agree.
 target_compile_options(tofu PRIVATE -fno-math-errno -ffp-contract=off)
+# One layout of every struct in every unit: Eigen aligns its fixed-size types
+# (the pose's quaternion) to 32 B where a unit is built with -mavx2, to 16 B
+# elsewhere, which would move tofu_world's members between the vector units
+# and the rest (sim/pose.h checks it).
+target_compile_definitions(tofu PRIVATE EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 # The vector loops (the spring pass, the exponential node pass, the solid's elements) have units of
 # their own, the only ones built with -mavx2 (-mavx512f); the library calls them when the CPU has
 # AVX2 (AVX-512F) (sim/simd.h).
