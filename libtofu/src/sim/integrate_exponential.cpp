@@ -9,7 +9,6 @@
 
 #include "sim/exponential_nodes.h"
 #include "sim/simd.h"
-#include "sim/wavefront_pass.h"
 
 namespace tofu {
 namespace {
@@ -48,7 +47,12 @@ void compute_exponential_constants(tofu_world& w) {
   }
 }
 
-void integrate_node_range(tofu_world& w, size_t first, size_t last) {
+namespace {
+
+// One part of the nodes (every node is independent of the others).
+void integrate_part(void* context, unsigned part, unsigned parts) {
+  tofu_world& w = *static_cast<tofu_world*>(context);
+  const size_t n = w.masses.size(), first = n * part / parts, last = n * (part + 1) / parts;
 #if defined(TOFU_HAVE_AVX2_KERNEL)
   if (use_avx2())
     integrate_nodes_avx2(w, first, last);
@@ -57,21 +61,10 @@ void integrate_node_range(tofu_world& w, size_t first, size_t last) {
     integrate_nodes<double>(w, first, last);
 }
 
-namespace {
-
-// One part of the nodes (every node is independent of the others).
-void integrate_part(void* context, unsigned part, unsigned parts) {
-  tofu_world& w = *static_cast<tofu_world*>(context);
-  const size_t n = w.masses.size();
-  integrate_node_range(w, n * part / parts, n * (part + 1) / parts);
-}
-
 }  // namespace
 
 void integrate_exponential(tofu_world& w) {
-  if (wavefront_makes_spring_forces(w))  // eq 5 made as the node pass goes
-    run_wavefront(w);
-  else if (w.pool)
+  if (w.pool)
     w.pool->run(integrate_part, &w);
   else
     integrate_part(&w, 0, 1);
