@@ -37,6 +37,12 @@ add_feature_info(TOFU_BENCH_BULLET TOFU_BENCH_BULLET "bench peer: Bullet soft bo
 add_executable(tofu_bench_capacity capacity.cpp)
 target_link_libraries(tofu_bench_capacity PRIVATE tofu_bench_common tofu_warnings)
 
+# Two builds of libtofu timed against each other in one process
+# (docs/performance.md, "Comparing two builds").
+add_executable(tofu_bench_ab ab_builds.cpp)
+target_link_libraries(tofu_bench_ab PRIVATE ${CMAKE_DL_LIBS} tofu_warnings)
+target_include_directories(tofu_bench_ab PRIVATE ${PROJECT_SOURCE_DIR}/libtofu/include)
+
 # Peak resident memory of the 1M-spring box.
 add_executable(tofu_peak_memory peak_memory.cpp)
 target_link_libraries(tofu_peak_memory PRIVATE tofu_bench_common tofu_warnings)
