@@ -128,6 +128,20 @@ struct Pack<Wide4> {
     _mm256_store_pd(out + 8, _mm256_mul_pd(_mm256_permute_pd(high, 0x0), r[2].v));
     _mm256_store_pd(out + 12, _mm256_mul_pd(_mm256_permute_pd(high, 0xF), r[3].v));
   }
+  // Four rows as the twelve doubles of four points one after the other:
+  // (x0 y0 z0 x1) (y1 z1 x2 y2) (z2 x3 y3 z3).
+  static void rows_to_points(const Row r[4], Wide4 out[3]) {
+    out[0] = _mm256_blend_pd(r[0].v, _mm256_permute4x64_pd(r[1].v, 0x00), 0x8);
+    out[1] = _mm256_blend_pd(_mm256_permute4x64_pd(r[1].v, 0x99), _mm256_permute4x64_pd(r[2].v, 0x44), 0xC);
+    out[2] = _mm256_blend_pd(_mm256_permute4x64_pd(r[2].v, 0xAA), _mm256_permute4x64_pd(r[3].v, 0x90), 0xE);
+  }
+  // Four per-point numbers (c0 c1 c2 c3) laid over those twelve doubles:
+  // (c0 c0 c0 c1) (c1 c1 c2 c2) (c2 c3 c3 c3).
+  static void spread_over_points(Wide4 c, Wide4 out[3]) {
+    out[0] = _mm256_permute4x64_pd(c.v, 0x40);
+    out[1] = _mm256_permute4x64_pd(c.v, 0xA5);
+    out[2] = _mm256_permute4x64_pd(c.v, 0xFE);
+  }
 };
 
 // The (x, y, z) of four points (at[j] -> lane j) into three packs: one
