@@ -24,12 +24,16 @@ tofu_c99_test(tofu_scene_c99 c99_headers.c)
 add_test(NAME scene_headers_c99 COMMAND tofu_scene_c99)
 
 # The AVX2 and scalar paths of the tick give the same bits, and so do the
-# carried and the fresh spring forces: both switched by test hooks.
+# carried and the fresh spring forces, and the one sweep and the separate
+# spring and node passes: all switched by test hooks.
 if(TOFU_TEST_HOOKS)
   add_executable(tofu_state_hash state_hash.c)
   target_link_libraries(tofu_state_hash PRIVATE tofu::tofu)
   add_test(NAME simd_matches_scalar
     COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tofu_state_hash> -P ${PROJECT_SOURCE_DIR}/tests/check_simd.cmake)
+  add_test(NAME simd_matches_scalar_substeps
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tofu_state_hash> -DMODEL=substeps
+            -P ${PROJECT_SOURCE_DIR}/tests/check_simd.cmake)
   add_test(NAME simd_matches_scalar_solid
     COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tofu_state_hash> -DMODEL=solid
             -P ${PROJECT_SOURCE_DIR}/tests/check_simd.cmake)

@@ -1,6 +1,8 @@
 /* Prints a hash of the cube press state after 3000 ticks: tests/check_simd.cmake
    runs it with and without TOFU_NO_SIMD=1 and requires the same bits.
-   state_hash: the paper's model; state_hash solid: the solid model. */
+   state_hash: the paper's model; state_hash solid: the solid model;
+   state_hash substeps: the paper's model at 3 substeps a tick, whose later
+   substeps run the spring and node passes as one sweep (sim/wavefront_pass.h). */
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -17,6 +19,7 @@ static uint64_t fnv1a(uint64_t h, const void* data, size_t bytes) {
 int main(int argc, char** argv) {
   tofu_mesh_def mdef = tofu_mesh_def_default();
   tofu_world_def wdef = argc > 1 && strcmp(argv[1], "solid") == 0 ? tofu_world_def_default() : tofu_world_def_paper();
+  if (argc > 1 && strcmp(argv[1], "substeps") == 0) wdef.substeps = 3;
   tofu_tool_def stick = tofu_tool_round_stick();
   tofu_mesh* mesh = NULL;
   tofu_world* world = NULL;

@@ -12,6 +12,9 @@
 namespace tofu {
 
 void integrate_nodes_avx2(tofu_world& w, size_t first, size_t last);  // integrate_exponential_avx2.cpp
+// Nodes [first, last) by the vector loop where the CPU has it, else the
+// scalar one (integrate_exponential.cpp).
+void integrate_node_range(tofu_world& w, size_t first, size_t last);
 
 namespace {
 

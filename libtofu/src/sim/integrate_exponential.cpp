@@ -9,6 +9,7 @@
 
 #include "sim/exponential_nodes.h"
 #include "sim/simd.h"
+#include "sim/wavefront_pass.h"
 
 namespace tofu {
 namespace {
@@ -47,12 +48,7 @@ void compute_exponential_constants(tofu_world& w) {
   }
 }
 
-namespace {
-
-// One part of the nodes (every node is independent of the others).
-void integrate_part(void* context, unsigned part, unsigned parts) {
-  tofu_world& w = *static_cast<tofu_world*>(context);
-  const size_t n = w.masses.size(), first = n * part / parts, last = n * (part + 1) / parts;
+void integrate_node_range(tofu_world& w, size_t first, size_t last) {
 #if defined(TOFU_HAVE_AVX2_KERNEL)
   if (use_avx2())
     integrate_nodes_avx2(w, first, last);
@@ -61,10 +57,21 @@ void integrate_part(void* context, unsigned part, unsigned parts) {
     integrate_nodes<double>(w, first, last);
 }
 
+namespace {
+
+// One part of the nodes (every node is independent of the others).
+void integrate_part(void* context, unsigned part, unsigned parts) {
+  tofu_world& w = *static_cast<tofu_world*>(context);
+  const size_t n = w.masses.size();
+  integrate_node_range(w, n * part / parts, n * (part + 1) / parts);
+}
+
 }  // namespace
 
 void integrate_exponential(tofu_world& w) {
-  if (w.pool)
+  if (wavefront_makes_spring_forces(w))  // eq 5 made as the node pass goes
+    run_wavefront(w);
+  else if (w.pool)
     w.pool->run(integrate_part, &w);
   else
     integrate_part(&w, 0, 1);

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string>
 
+#include "sim/wavefront_pass.h"
 #include "sim/world.h"
 
 namespace tofu {
@@ -26,6 +27,7 @@ void symplectic_map(double omega2, double a, double h, double m[4]) {
 
 tofu_status create_exponential(tofu_world& w) {
   compute_exponential_constants(w);
+  build_wavefront(w);
   return TOFU_OK;
 }
 tofu_status create_symplectic(tofu_world& w) {

@@ -9,7 +9,8 @@
 namespace tofu {
 namespace {
 
-// Springs [first, last), first a multiple of 4.
+// Springs [first, last), first a multiple of 4 when the energy is summed
+// (its partial sums go by e % 4).
 template <bool kCut, bool kEnergy, bool kForces>
 void run_range(Pass& p, size_t first, size_t last) {
   constexpr unsigned what = (kCut ? kPassCut : 0) | (kEnergy ? kPassEnergy : 0) | (kForces ? kPassForces : 0);
@@ -93,6 +94,13 @@ bool carry_spring_forces() {
 #else
   return true;
 #endif
+}
+
+void compute_spring_forces_range(tofu_world& w, size_t first, size_t last) {
+  const tofu_mesh& mesh = *w.mesh;
+  Pass p{w.positions.data(), mesh.springs.data(), mesh.rest_lengths.data(), nullptr,
+         w.spring_alive.data(), w.def.material.spring_k, 0.5 * w.def.material.spring_k, w.spring_force.data()};
+  run_range<false, false, true>(p, first, last);
 }
 
 void patch_spring_forces(tofu_world& w) {

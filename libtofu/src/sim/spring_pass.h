@@ -40,6 +40,10 @@ SpringPassResult spring_pass(tofu_world& w, const SpringPassOptions& options);
 
 inline void compute_spring_forces(tofu_world& w) { spring_pass(w, SpringPassOptions{}); }
 
+// Eq 5 into w.spring_force for springs [first, last) only, on the calling
+// thread (the wavefront sweep, sim/wavefront_pass.h).
+void compute_spring_forces_range(tofu_world& w, size_t first, size_t last);
+
 // Eq 5 again for the springs of the nodes moved since the last pass
 // (w.force_cache.moved(); the cache says the other springs are current).
 void patch_spring_forces(tofu_world& w);

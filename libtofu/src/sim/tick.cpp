@@ -20,6 +20,7 @@
 #include "sim/integrators.h"
 #include "sim/solid.h"
 #include "sim/spring_pass.h"
+#include "sim/wavefront_pass.h"
 
 namespace tofu {
 namespace {
@@ -43,11 +44,13 @@ struct StageTimes {
 };
 
 // Eq 5 for a substep: the first substep of a tick starts from the forces
-// the last tick's closing pass left, mended where bodies moved nodes.
+// the last tick's closing pass left, mended where bodies moved nodes; a
+// full pass is left to the exponential node pass when it sweeps the springs
+// itself (sim/wavefront_pass.h).
 void spring_forces_for_substep(tofu_world& w) {
   if (w.force_cache.current() && carry_spring_forces())
     patch_spring_forces(w);
-  else
+  else if (!wavefront_makes_spring_forces(w))
     compute_spring_forces(w);
 }
 

@@ -56,6 +56,10 @@ struct ExponentialConstants {
   std::vector<double> velocity_to_position;  // phi = -expm1(-a h)/a  (-> h)
   std::vector<double> force_to_velocity;     // phi/m
   std::vector<double> force_to_position;     // (h - phi)/c            (-> h^2/2m)
+  // The wavefront sweep (sim/wavefront_pass.h), when the mesh's springs
+  // come sorted by first end; else both empty.
+  std::vector<uint32_t> first_spring;  // n + 1: node a's springs as first end
+  std::vector<uint32_t> reach;         // n: the farthest second end of nodes 0..a
 };
 
 // Implicit Euler's solver state (integrate_implicit.cpp); only that

@@ -73,6 +73,8 @@
   X(exponential.velocity_to_position)   \
   X(exponential.force_to_velocity)      \
   X(exponential.force_to_position)      \
+  X(exponential.first_spring)           \
+  X(exponential.reach)                  \
   X(damping_decay)                      \
   X(cut_length_squared)
 
