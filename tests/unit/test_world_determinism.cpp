@@ -102,6 +102,23 @@ TEST(Determinism, AnyThreadCountGivesTheSameBits) {
   }
 }
 
+// Past a tick's first substep the spring and node passes run as one sweep
+// over the nodes (sim/wavefront_pass.h), whose parts first make the springs
+// that reach into the next part: the same bits on 1, 2 and 3 threads.
+TEST(Determinism, OneSweepGivesTheSameBitsOnAnyThreadCount) {
+  tofu_mesh_def mdef = tofu_mesh_def_default();
+  mdef.size[0] = mdef.size[1] = mdef.size[2] = 0.06;
+  MeshPtr mesh = build_mesh(mdef);
+  tofu_world_def def = tofu_world_def_paper();
+  def.substeps = 3;
+  def.threads = 1;
+  const uint64_t one = run_press(mesh.get(), def, 100);
+  def.threads = 2;
+  EXPECT_EQ(run_press(mesh.get(), def, 100), one);
+  def.threads = 3;
+  EXPECT_EQ(run_press(mesh.get(), def, 100), one);
+}
+
 // More threads than springs or nodes: the extra parts have no work.
 TEST(Determinism, MoreThreadsThanWork) {
   MeshPtr pair = springs_mesh({0, 0.01, 0, 0.012, 0.01, 0}, {0, 1});

@@ -12,7 +12,10 @@
 // sweep goes so in chunks of nodes, eq 5 for a chunk's springs, then the
 // chunk's nodes. Each record and each node's sum is made exactly as by the
 // two passes one after the other, so the bits are the same
-// (tests/check_simd.cmake: TOFU_SEPARATE_SPRING_PASS=1).
+// (tests/check_simd.cmake: TOFU_SEPARATE_SPRING_PASS=1). It runs where a
+// substep needs a full spring pass: every substep after a tick's first (the
+// first mends the closing pass's forces), or a tick after the forces were
+// invalidated; it pays where the records outgrow the caches (docs/performance.md).
 //
 // On threads each part of the nodes [first, last) first makes, in a run of
 // its own, the springs that reach past its last node (those of the nodes
