@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <memory>
 
@@ -132,6 +135,23 @@ bool orphaned(const tofu_mesh& mesh, const SolidState& s, const uint8_t* alive, 
 }
 
 }  // namespace
+
+bool gathers_fast() {
+  static const bool fast = [] {
+#if TOFU_TEST_HOOKS
+    if (std::getenv("TOFU_NO_GATHERS")) return false;
+#endif
+    // "Not affected", or "Vulnerable" without the microcode: full speed.
+    // "Mitigation: ...", or no such file (a kernel too old to say): the loads.
+    std::FILE* file = std::fopen("/sys/devices/system/cpu/vulnerabilities/gather_data_sampling", "r");
+    if (!file) return false;
+    char line[64] = {0};
+    const bool read = std::fgets(line, sizeof line, file) != nullptr;
+    std::fclose(file);
+    return read && (std::strncmp(line, "Not affected", 12) == 0 || std::strncmp(line, "Vulnerable", 10) == 0);
+  }();
+  return fast;
+}
 
 double solid_tet_forces(const SolidPass& p, size_t t, double f[4][3]) {
   const TetLaw<double> law{p.mu, p.lambda, p.eta};

@@ -65,6 +65,12 @@ struct SolidPass {
 // multiple of 4 (8)); each returns where the next narrower loop takes over.
 size_t solid_pass_avx2(SolidPass& p, size_t first, size_t last);    // solid_avx2.cpp
 size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last);  // solid_avx512.cpp
+// Whether the AVX-512 pass loads its corners by gathers: where the CPU's
+// gathers run at full speed, not slowed several times by the microcode's fix
+// for Gather Data Sampling (CVE-2022-40982), as Linux reports in sysfs (and,
+// with the test hooks, TOFU_NO_GATHERS is not set). Checked once; the same
+// bits either way (solid.cpp).
+bool gathers_fast();
 // The same law over a list of tets, each one's corner forces to 12 doubles
 // of `forces` in list order (solid_tets_forces, solid.cpp, for the patch);
 // each returns how many it did, in whole packs.

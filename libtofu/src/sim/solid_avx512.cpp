@@ -7,7 +7,9 @@
 #include "sim/solid_pass_wide.h"
 
 namespace tofu {
-size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last) { return solid_pass_wide<Wide8>(p, first, last); }
+size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last) {
+  return gathers_fast() ? solid_pass_wide<Wide8, true>(p, first, last) : solid_pass_wide<Wide8>(p, first, last);
+}
 size_t solid_tets_avx512(const SolidPass& p, const uint32_t* list, size_t count, double* forces) {
   return solid_tets_wide<Wide8>(p, list, count, forces);
 }

@@ -13,7 +13,21 @@
 namespace tofu {
 namespace {
 
-template <class W>
+// Corner c's (x, y, z) of the pack's tets (n: the pack's corners, four a
+// tet) from base: by gathers (gather_corner, Wide8 only) or each point's
+// three doubles by a load of its own. Either way the same numbers.
+template <bool kGathers, class W>
+inline void load_corner(const double* base, const uint32_t* n, int c, W out[3]) {
+  if constexpr (kGathers) {
+    gather_corner(base, n, c, out);
+  } else {
+    const double* at[W::kLanes];
+    for (int j = 0; j < W::kLanes; ++j) at[j] = base + n[4 * j + c];
+    load_points(at, out);
+  }
+}
+
+template <class W, bool kGathers = false>
 size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
   constexpr int L = W::kLanes;
   const TetLaw<W> law{W(p.mu), W(p.lambda), W(p.eta)};
@@ -26,12 +40,9 @@ size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
     const uint32_t* n = p.corners + 4 * t;  // n[4 j + c]: corner c of tet t + j
     W x[4][3], v[4][3], R[kRestEntries], f[4][3];
     for (int c = 0; c < 4; ++c) {
-      const double* at[L];
-      for (int j = 0; j < L; ++j) at[j] = p.x + n[4 * j + c];
-      load_points(at, x[c]);
+      load_corner<kGathers>(p.x, n, c, x[c]);
       if (p.viscous) {
-        for (int j = 0; j < L; ++j) at[j] = p.v + n[4 * j + c];
-        load_points(at, v[c]);
+        load_corner<kGathers>(p.v, n, c, v[c]);
       } else {
         v[c][0] = v[c][1] = v[c][2] = W(0.0);
       }

@@ -177,6 +177,19 @@ inline void load_points(const double* const at[8], Wide8 out[3]) {
   for (int i = 0; i < 3; ++i) out[i] = join(low[i], high[i]);
 }
 
+// Corner c's (x, y, z) of eight tets (n: their 32 corners, four a tet, as
+// where each point's coordinates start) by three gathers, the eight indices
+// picked out of the 32 by one permute. Faster than eight masked loads and
+// their transposes (docs/performance.md), but only where gathers run at full
+// speed (gathers_fast, sim/solid.h).
+inline void gather_corner(const double* base, const uint32_t* n, int c, Wide8 out[3]) {
+  const __m512i low = _mm512_loadu_si512(n), high = _mm512_loadu_si512(n + 16);
+  const __m512i pick = _mm512_add_epi32(_mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 0, 0, 0, 0, 0, 0, 0, 0),
+                                        _mm512_set1_epi32(c));
+  const __m256i at = _mm512_castsi512_si256(_mm512_permutex2var_epi32(low, pick, high));
+  for (int i = 0; i < 3; ++i) out[i] = _mm512_i32gather_pd(at, base + i, 8);
+}
+
 }  // namespace
 }  // namespace tofu
 #endif  // __AVX512F__
