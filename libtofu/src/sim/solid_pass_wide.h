@@ -49,16 +49,22 @@ size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
     }
     for (int k = 0; k < kRestEntries; ++k) R[k] = W::load(p.rest_shape + rest_index(t, k, kRestEntries));
     const W energy = tet_law(x, v, R, W::load(p.rest_volume + t), law, p.elastic, p.energy_wanted, p.viscous, f);
-    alignas(64) double e[L], fs[4][3][L];  // fs[c][i][j]
+    // Each corner's x and y forces stored as (x, y) pairs, lane by lane
+    // (pair_slot), so a node's sum takes its pair with one plain load.
+    alignas(64) double e[L], fxy[4][2 * L], fz[4][L];
     energy.store(e);
-    for (int c = 0; c < 4; ++c)
-      for (int i = 0; i < 3; ++i) f[c][i].store(fs[c][i]);
+    for (int c = 0; c < 4; ++c) {
+      interleave_low(f[c][0], f[c][1]).store(fxy[c]);
+      interleave_high(f[c][0], f[c][1]).store(fxy[c] + L);
+      f[c][2].store(fz[c]);
+    }
     for (int j = 0; j < L; ++j) {
       if (!intact[j]) continue;
       p.energy += e[j];
       for (int c = 0; c < 4; ++c) {
         double* o = p.out + n[4 * j + c];
-        o[0] += fs[c][0][j], o[1] += fs[c][1][j], o[2] += fs[c][2][j];
+        const double* xy = fxy[c] + pair_slot(j, L);
+        o[0] += xy[0], o[1] += xy[1], o[2] += fz[c][j];
       }
     }
   }

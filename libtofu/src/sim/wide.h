@@ -130,6 +130,13 @@ struct Pack<Wide4> {
   }
 };
 
+// The pairs (a_j, b_j) of lanes j = 0, 2, ... (interleave_low) and
+// j = 1, 3, ... (interleave_high), as the vector unpacks give them: lane j's
+// pair starts at pair_slot(j, lanes) of the two stored one after the other.
+inline Wide4 interleave_low(Wide4 a, Wide4 b) { return _mm256_unpacklo_pd(a.v, b.v); }
+inline Wide4 interleave_high(Wide4 a, Wide4 b) { return _mm256_unpackhi_pd(a.v, b.v); }
+constexpr int pair_slot(int j, int lanes) { return (j % 2) * lanes + 2 * (j / 2); }
+
 // The (x, y, z) of four points (at[j] -> lane j) into three packs: one
 // masked load each (gathers are slow on CPUs with the GDS microcode fix),
 // then a 4x4 transpose.
@@ -166,6 +173,8 @@ inline Wide8 operator-(Wide8 a, Wide8 b) { return _mm512_sub_pd(a.v, b.v); }
 inline Wide8 operator*(Wide8 a, Wide8 b) { return _mm512_mul_pd(a.v, b.v); }
 inline Wide8 mul_add(Wide8 a, Wide8 b, Wide8 c) { return _mm512_fmadd_pd(a.v, b.v, c.v); }
 inline Wide8 neg_mul_add(Wide8 a, Wide8 b, Wide8 c) { return _mm512_fnmadd_pd(a.v, b.v, c.v); }
+inline Wide8 interleave_low(Wide8 a, Wide8 b) { return _mm512_unpacklo_pd(a.v, b.v); }
+inline Wide8 interleave_high(Wide8 a, Wide8 b) { return _mm512_unpackhi_pd(a.v, b.v); }
 
 inline Wide8 join(Wide4 low, Wide4 high) { return _mm512_insertf64x4(_mm512_zextpd256_pd512(low.v), high.v, 1); }
 
