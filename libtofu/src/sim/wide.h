@@ -144,6 +144,13 @@ struct Pack<Wide4> {
   }
 };
 
+// The pairs (a_j, b_j) of lanes j = 0, 2, ... (interleave_low) and
+// j = 1, 3, ... (interleave_high), as the vector unpacks give them: lane j's
+// pair starts at pair_slot(j, lanes) of the two stored one after the other.
+inline Wide4 interleave_low(Wide4 a, Wide4 b) { return _mm256_unpacklo_pd(a.v, b.v); }
+inline Wide4 interleave_high(Wide4 a, Wide4 b) { return _mm256_unpackhi_pd(a.v, b.v); }
+constexpr int pair_slot(int j, int lanes) { return (j % 2) * lanes + 2 * (j / 2); }
+
 // The (x, y, z) of four points (at[j] -> lane j) into three packs: one
 // masked load each (gathers are slow on CPUs with the GDS microcode fix),
 // then a 4x4 transpose.
@@ -180,6 +187,8 @@ inline Wide8 operator-(Wide8 a, Wide8 b) { return _mm512_sub_pd(a.v, b.v); }
 inline Wide8 operator*(Wide8 a, Wide8 b) { return _mm512_mul_pd(a.v, b.v); }
 inline Wide8 mul_add(Wide8 a, Wide8 b, Wide8 c) { return _mm512_fmadd_pd(a.v, b.v, c.v); }
 inline Wide8 neg_mul_add(Wide8 a, Wide8 b, Wide8 c) { return _mm512_fnmadd_pd(a.v, b.v, c.v); }
+inline Wide8 interleave_low(Wide8 a, Wide8 b) { return _mm512_unpacklo_pd(a.v, b.v); }
+inline Wide8 interleave_high(Wide8 a, Wide8 b) { return _mm512_unpackhi_pd(a.v, b.v); }
 
 inline Wide8 join(Wide4 low, Wide4 high) { return _mm512_insertf64x4(_mm512_zextpd256_pd512(low.v), high.v, 1); }
 
@@ -189,6 +198,19 @@ inline void load_points(const double* const at[8], Wide8 out[3]) {
   load_points(at, low);
   load_points(at + 4, high);
   for (int i = 0; i < 3; ++i) out[i] = join(low[i], high[i]);
+}
+
+// Corner c's (x, y, z) of eight tets (n: their 32 corners, four a tet, as
+// where each point's coordinates start) by three gathers, the eight indices
+// picked out of the 32 by one permute. Faster than eight masked loads and
+// their transposes (docs/performance.md), but only where gathers run at full
+// speed (gathers_fast, sim/solid.h).
+inline void gather_corner(const double* base, const uint32_t* n, int c, Wide8 out[3]) {
+  const __m512i low = _mm512_loadu_si512(n), high = _mm512_loadu_si512(n + 16);
+  const __m512i pick = _mm512_add_epi32(_mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 0, 0, 0, 0, 0, 0, 0, 0),
+                                        _mm512_set1_epi32(c));
+  const __m256i at = _mm512_castsi512_si256(_mm512_permutex2var_epi32(low, pick, high));
+  for (int i = 0; i < 3; ++i) out[i] = _mm512_i32gather_pd(at, base + i, 8);
 }
 
 }  // namespace
