@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 
 #include "../support/scene_test_helpers.h"
 
@@ -362,9 +363,32 @@ std::vector<tofu_status> press_recording(tofu_world* w, uint32_t from_tick, uint
   return statuses;
 }
 
+// The guarded press of the tests below: a world pressed fast to tick 40 and
+// saved to `ck` (then `edit` may change the file), pressed on to tick 160;
+// a second world loads `ck` and is pressed over the same ticks.
+struct ResumedPress {
+  WorldPtr straight_world, resumed_world;
+  std::vector<tofu_status> straight, resumed;
+};
+void press_save_and_resume(const tofu_mesh* mesh, const tofu_world_def& def, const std::string& ck, ResumedPress* out,
+                           const std::function<void(const std::string&)>& edit = nullptr) {
+  const tofu_tool_def stick = tofu_tool_round_stick();
+  out->straight_world = world(mesh, def);
+  ASSERT_EQ(tofu_world_set_tool(out->straight_world.get(), &stick), TOFU_OK);
+  press_recording(out->straight_world.get(), 0, 40, 0.2);
+  ASSERT_EQ(tofu_world_save(out->straight_world.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+  if (edit) {
+    ASSERT_NO_FATAL_FAILURE(edit(ck));
+  }
+  out->straight = press_recording(out->straight_world.get(), 40, 160, 0.2);
+  out->resumed_world = world(mesh, def);
+  ASSERT_EQ(tofu_world_set_tool(out->resumed_world.get(), &stick), TOFU_OK);
+  ASSERT_EQ(tofu_world_load(out->resumed_world.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
+  out->resumed = press_recording(out->resumed_world.get(), 40, 160, 0.2);
+}
+
 TEST(Checkpoint, ResumedRunWithTheGuardActiveIsBitIdentical) {
   MeshPtr mesh = cube();  // the paper's cube
-  const tofu_tool_def stick = tofu_tool_round_stick();
   const std::string dir = work_dir("checkpoint_guard");
   for (tofu_integrator integrator : {TOFU_INTEGRATOR_EXPONENTIAL, TOFU_INTEGRATOR_IMPLICIT_EULER}) {
     for (double alpha : {0.0, 0.05}) {
@@ -372,26 +396,17 @@ TEST(Checkpoint, ResumedRunWithTheGuardActiveIsBitIdentical) {
       tofu_world_def def = tofu_world_def_paper();
       def.material.damping_alpha = alpha;
       def.integrator = integrator;
-      WorldPtr a = world(mesh.get(), def);
-      ASSERT_EQ(tofu_world_set_tool(a.get(), &stick), TOFU_OK);
-      press_recording(a.get(), 0, 40, 0.2);
-      const std::string ck = dir + "/at40.h5";
-      ASSERT_EQ(tofu_world_save(a.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
-      const std::vector<tofu_status> straight = press_recording(a.get(), 40, 160, 0.2);
-
-      WorldPtr b = world(mesh.get(), def);
-      ASSERT_EQ(tofu_world_set_tool(b.get(), &stick), TOFU_OK);
-      ASSERT_EQ(tofu_world_load(b.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
-      const std::vector<tofu_status> resumed = press_recording(b.get(), 40, 160, 0.2);
+      ResumedPress r;
+      ASSERT_NO_FATAL_FAILURE(press_save_and_resume(mesh.get(), def, dir + "/at40.h5", &r));
       size_t refused = 0, differ = 0;
-      for (size_t i = 0; i < straight.size(); ++i) {
-        refused += straight[i] == TOFU_E_UNSTABLE;
-        differ += straight[i] != resumed[i];
+      for (size_t i = 0; i < r.straight.size(); ++i) {
+        refused += r.straight[i] == TOFU_E_UNSTABLE;
+        differ += r.straight[i] != r.resumed[i];
       }
       std::printf("integrator %d alpha %g: %zu ticks refused in the straight run, %zu statuses differ\n",
                   int(integrator), alpha, refused, differ);
       EXPECT_EQ(differ, 0u);
-      expect_same_state(a.get(), b.get(), mesh.get());
+      expect_same_state(r.straight_world.get(), r.resumed_world.get(), mesh.get());
     }
   }
 }
@@ -496,24 +511,15 @@ TEST(Checkpoint, Format2FilesStillLoad) {
 // resumed run needs to refuse the ticks the straight one refuses.
 TEST(Checkpoint, ResumedRunWithTheGuardActiveAndTheEnergyOffIsBitIdentical) {
   MeshPtr mesh = cube();
-  const tofu_tool_def stick = tofu_tool_round_stick();
   const std::string dir = work_dir("checkpoint_guard_energy_off");
   tofu_world_def def = tofu_world_def_paper();
   def.material.damping_alpha = 0;
   def.features &= ~uint32_t(TOFU_FEATURE_ENERGY);
-  WorldPtr a = world(mesh.get(), def);
-  ASSERT_EQ(tofu_world_set_tool(a.get(), &stick), TOFU_OK);
-  press_recording(a.get(), 0, 40, 0.2);
-  const std::string ck = dir + "/at40.h5";
-  ASSERT_EQ(tofu_world_save(a.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
-  const std::vector<tofu_status> straight = press_recording(a.get(), 40, 160, 0.2);
-  WorldPtr b = world(mesh.get(), def);
-  ASSERT_EQ(tofu_world_set_tool(b.get(), &stick), TOFU_OK);
-  ASSERT_EQ(tofu_world_load(b.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
-  const std::vector<tofu_status> resumed = press_recording(b.get(), 40, 160, 0.2);
-  EXPECT_NE(std::count(straight.begin(), straight.end(), TOFU_E_UNSTABLE), 0);  // the guard took part
-  EXPECT_EQ(resumed, straight);
-  expect_same_state(a.get(), b.get(), mesh.get());
+  ResumedPress r;
+  ASSERT_NO_FATAL_FAILURE(press_save_and_resume(mesh.get(), def, dir + "/at40.h5", &r));
+  EXPECT_NE(std::count(r.straight.begin(), r.straight.end(), TOFU_E_UNSTABLE), 0);  // the guard took part
+  EXPECT_EQ(r.resumed, r.straight);
+  expect_same_state(r.straight_world.get(), r.resumed_world.get(), mesh.get());
 }
 
 // Implicit Euler's warm start (its last dv) is state: a resumed run's
@@ -569,20 +575,12 @@ TEST(Checkpoint, Format3FilesStillLoad) {
   const std::string dir = work_dir("checkpoint_format3");
   tofu_world_def def = tofu_world_def_paper();
   def.material.damping_alpha = 0;  // the guard takes part (Checkpoint.ResumedRunWithTheGuardActiveIsBitIdentical)
-  WorldPtr a = world(mesh.get(), def);
-  ASSERT_EQ(tofu_world_set_tool(a.get(), &stick), TOFU_OK);
-  press_recording(a.get(), 0, 40, 0.2);
   const std::string ck = dir + "/at40.h5";
-  ASSERT_EQ(tofu_world_save(a.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
-  downgrade_to_format3(ck);
-  const std::vector<tofu_status> straight = press_recording(a.get(), 40, 160, 0.2);
-  WorldPtr b = world(mesh.get(), def);
-  ASSERT_EQ(tofu_world_set_tool(b.get(), &stick), TOFU_OK);
-  ASSERT_EQ(tofu_world_load(b.get(), ck.c_str()), TOFU_OK) << tofu_last_error();
-  const std::vector<tofu_status> resumed = press_recording(b.get(), 40, 160, 0.2);
-  EXPECT_EQ(resumed, straight);
-  EXPECT_NE(std::count(straight.begin(), straight.end(), TOFU_E_UNSTABLE), 0);  // the guard took part
-  expect_same_state(a.get(), b.get(), mesh.get());
+  ResumedPress r;
+  ASSERT_NO_FATAL_FAILURE(press_save_and_resume(mesh.get(), def, ck, &r, downgrade_to_format3));
+  EXPECT_EQ(r.resumed, r.straight);
+  EXPECT_NE(std::count(r.straight.begin(), r.straight.end(), TOFU_E_UNSTABLE), 0);  // the guard took part
+  expect_same_state(r.straight_world.get(), r.resumed_world.get(), mesh.get());
 
   tofu_world_def off = def;
   off.guard = 0;
