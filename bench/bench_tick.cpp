@@ -139,10 +139,14 @@ void press(benchmark::State& state, uint32_t features, uint32_t substeps) {
 
 // The same press on the solid model (docs/material.md): its own density and
 // automatic substeps; its ns/spring (per substep) compares a substep of it
-// with one of the paper's model (press/cube/all/substeps:10).
-void press_solid(benchmark::State& state, uint32_t features) {
+// with one of the paper's model (press/cube/all/substeps:10). With a fixed
+// substep count (0: automatic) the two models' marginal cost of a substep is
+// the difference of two counts' ticks over the difference of the counts
+// (substeps:20 against substeps:10), with the closing pass left out.
+void press_solid(benchmark::State& state, uint32_t features, uint32_t substeps) {
   tofu_world_def def = tofu_world_def_default();
   def.features = features;
+  def.substeps = substeps;
   press_with(state, def, FloorKernel::Elements::tets);
 }
 
@@ -244,16 +248,20 @@ void register_all() {
   // The cube press: all on, all off, ten substeps, haptic features.
   const struct {
     uint32_t features, substeps;
-  } presses[] = {{TOFU_FEATURE_ALL, 1}, {0, 1}, {kHapticFeatures, 1}, {TOFU_FEATURE_ALL, 10}};
+  } presses[] = {{TOFU_FEATURE_ALL, 1}, {0, 1}, {kHapticFeatures, 1}, {TOFU_FEATURE_ALL, 10}, {TOFU_FEATURE_ALL, 20}};
   for (const auto& p : presses) {
     std::string name = "press/cube/" + feature_name(p.features);
     if (p.substeps > 1) name += "/substeps:" + std::to_string(p.substeps);
     RegisterBenchmark(name.c_str(), press, p.features, p.substeps)->Unit(benchmark::kMicrosecond)->MinTime(0.3);
   }
-  for (uint32_t features : {uint32_t(TOFU_FEATURE_ALL), kHapticFeatures})
-    RegisterBenchmark(("press/cube/solid/" + feature_name(features)).c_str(), press_solid, features)
-        ->Unit(benchmark::kMicrosecond)
-        ->MinTime(0.3);
+  const struct {
+    uint32_t features, substeps;  // substeps 0: automatic
+  } solid_presses[] = {{TOFU_FEATURE_ALL, 0}, {kHapticFeatures, 0}, {TOFU_FEATURE_ALL, 10}, {TOFU_FEATURE_ALL, 20}};
+  for (const auto& p : solid_presses) {
+    std::string name = "press/cube/solid/" + feature_name(p.features);
+    if (p.substeps > 0) name += "/substeps:" + std::to_string(p.substeps);
+    RegisterBenchmark(name.c_str(), press_solid, p.features, p.substeps)->Unit(benchmark::kMicrosecond)->MinTime(0.3);
+  }
   RegisterBenchmark("machine/spin", machine_spin)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
   for (int which = 0; which < 4; ++which) {
     const std::string m = g_meshes[which].name;
