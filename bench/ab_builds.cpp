@@ -6,8 +6,9 @@
 // the median of the per-round ratios B/A: both builds of a round met the
 // same load.
 //
-//   tofu_bench_ab A/libtofu.so B/libtofu.so [edge_m features substeps ticks rounds]
-//   (defaults: 0.03 m, no features, 1 substep, 50 ticks a batch, 150 rounds)
+//   tofu_bench_ab A/libtofu.so B/libtofu.so [edge_m features substeps ticks rounds model]
+//   (defaults: 0.03 m, no features, 1 substep, 50 ticks a batch, 150 rounds,
+//   model "paper"; "solid": tofu_world_def_default(), substeps 0 its automatic ones)
 //
 // Copy each build's libtofu.so somewhere of its own first (a build tree is
 // rewritten by the next build). CPU time of this thread, as tofu_bench.
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "tofu/tofu.h"
@@ -34,6 +36,7 @@ struct Build {
   tofu_mesh_def (*mesh_def_default)();
   tofu_status (*mesh_build)(const tofu_mesh_def*, tofu_mesh**);
   tofu_world_def (*world_def_paper)();
+  tofu_world_def (*world_def_default)();
   tofu_status (*world_create)(const tofu_mesh*, const tofu_world_def*, tofu_world**);
   tofu_status (*world_step)(tofu_world*, uint32_t);
   const char* (*last_error)();
@@ -50,7 +53,7 @@ void look_up(void* library, const char* name, F& out) {
   out = reinterpret_cast<F>(symbol);
 }
 
-Build load(const char* path, double edge, uint32_t features, uint32_t substeps) {
+Build load(const char* path, double edge, uint32_t features, uint32_t substeps, bool solid) {
   void* library = dlopen(path, RTLD_NOW | RTLD_LOCAL);
   if (!library) {
     std::fprintf(stderr, "tofu_bench_ab: %s\n", dlerror());
@@ -60,12 +63,13 @@ Build load(const char* path, double edge, uint32_t features, uint32_t substeps) 
   look_up(library, "tofu_mesh_def_default", b.mesh_def_default);
   look_up(library, "tofu_mesh_build", b.mesh_build);
   look_up(library, "tofu_world_def_paper", b.world_def_paper);
+  look_up(library, "tofu_world_def_default", b.world_def_default);
   look_up(library, "tofu_world_create", b.world_create);
   look_up(library, "tofu_world_step", b.world_step);
   look_up(library, "tofu_last_error", b.last_error);
   tofu_mesh_def mdef = b.mesh_def_default();
   mdef.size[0] = mdef.size[1] = mdef.size[2] = edge;
-  tofu_world_def wdef = b.world_def_paper();
+  tofu_world_def wdef = solid ? b.world_def_default() : b.world_def_paper();
   wdef.features = features;
   wdef.substeps = substeps;
   tofu_mesh* mesh = nullptr;
@@ -85,7 +89,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: tofu_bench_ab A/libtofu.so B/libtofu.so [edge_m features substeps ticks rounds]\n");
+    std::fprintf(stderr, "usage: tofu_bench_ab A/libtofu.so B/libtofu.so [edge_m features substeps ticks rounds model]\n");
     return 2;
   }
   const double edge = argc > 3 ? std::atof(argv[3]) : 0.03;
@@ -93,11 +97,17 @@ int main(int argc, char** argv) {
   const uint32_t substeps = argc > 5 ? uint32_t(std::atoi(argv[5])) : 1;
   const uint32_t ticks = argc > 6 ? uint32_t(std::atoi(argv[6])) : 50;
   const int rounds = argc > 7 ? std::atoi(argv[7]) : 150;
+  const std::string model = argc > 8 ? argv[8] : "paper";
+  if (model != "paper" && model != "solid") {
+    std::fprintf(stderr, "tofu_bench_ab: model must be paper or solid\n");
+    return 2;
+  }
   if (!(edge > 0) || ticks == 0 || rounds <= 0) {
     std::fprintf(stderr, "tofu_bench_ab: edge, ticks and rounds must be > 0\n");
     return 2;
   }
-  Build builds[2] = {load(argv[1], edge, features, substeps), load(argv[2], edge, features, substeps)};
+  const bool solid = model == "solid";
+  Build builds[2] = {load(argv[1], edge, features, substeps, solid), load(argv[2], edge, features, substeps, solid)};
   std::vector<double> time[2], ratio;
   for (int r = 0; r < rounds; ++r) {
     double t[2];

@@ -88,15 +88,21 @@ void sum_chunks(void* context, unsigned part, unsigned parts) {
 // The element forces of the intact tets at positions x (and velocities v,
 // may be null) summed per node into out (3n); returns the elastic energy
 // with `energy` (else 0).
+// With `keep_gram` (a pass at the world's positions) the tets' Gram matrices
+// go to s.gram; with `from_gram` the viscosity comes from their change since
+// the last such pass instead of from v.
 double accumulate(const tofu_world& w, const double* x, const double* v, bool elastic, bool energy, double* out,
-                  bool intact_current = false) {
+                  bool intact_current = false, bool keep_gram = false, bool from_gram = false) {
   const tofu_mesh& mesh = *w.mesh;
   const SolidState& s = *w.solid;
   if (!intact_current)
     for (size_t t = 0; t < mesh.tet_count(); ++t) s.intact[t] = intact(mesh, w.spring_alive.data(), t);
-  const SolidPass base{s.corners.data(), s.intact.data(), s.rest_shape.data(),
-                       s.rest_volume.data(), x, v, out, s.law.mu, s.law.lambda, s.law.eta, elastic, elastic && energy,
-                       v != nullptr && s.law.eta > 0};
+  const bool viscous = s.law.eta > 0 && (from_gram || v != nullptr);
+  SolidPass base{s.corners.data(), s.intact.data(), s.rest_shape.data(),
+                 s.rest_volume.data(), x, v, out, s.law.mu, s.law.lambda, s.law.eta, elastic, elastic && energy,
+                 !viscous ? Viscous::kOff : from_gram ? Viscous::kFromGram : Viscous::kFromVelocities};
+  if (viscous && (keep_gram || from_gram)) base.gram = s.gram.data();  // no viscosity: no use for them
+  if (from_gram) base.eta_over_h = s.law.eta / w.substep;
   double total = 0;
   if (s.chunks.size() == 1) {
     std::fill(out, out + 3 * mesh.node_count(), 0.0);
@@ -154,16 +160,23 @@ bool gathers_fast() {
 }
 
 double solid_tet_forces(const SolidPass& p, size_t t, double f[4][3]) {
-  const TetLaw<double> law{p.mu, p.lambda, p.eta};
+  const TetLaw<double> law{p.mu, p.lambda, p.eta, p.eta_over_h};
   const uint32_t* n = p.corners + 4 * t;
-  double x[4][3], v[4][3], R[kRestEntries];
+  const bool from_velocities = p.viscous == Viscous::kFromVelocities;
+  double x[4][3], v[4][3], R[kRestEntries], gram[kGramEntries];
   for (int c = 0; c < 4; ++c)
     for (int i = 0; i < 3; ++i) {
       x[c][i] = p.x[n[c] + i];
-      v[c][i] = p.viscous ? p.v[n[c] + i] : 0.0;
+      v[c][i] = from_velocities ? p.v[n[c] + i] : 0.0;
     }
   for (int k = 0; k < kRestEntries; ++k) R[k] = p.rest_shape[rest_index(t, k, kRestEntries)];
-  return tet_law(x, v, R, p.rest_volume[t], law, p.elastic, p.energy_wanted, p.viscous, f);
+  if (p.viscous == Viscous::kFromGram)
+    for (int k = 0; k < kGramEntries; ++k) gram[k] = p.gram[rest_index(t, k, kGramEntries)];
+  const double energy =
+      tet_law(x, v, R, p.rest_volume[t], law, p.elastic, p.energy_wanted, p.viscous, p.gram != nullptr, gram, f);
+  if (p.gram)
+    for (int k = 0; k < kGramEntries; ++k) p.gram[rest_index(t, k, kGramEntries)] = gram[k];
+  return energy;
 }
 
 void solid_tets_forces(const SolidPass& p, const uint32_t* list, size_t count, double* forces) {
@@ -199,7 +212,7 @@ SolidLaw solid_law(const tofu_material& m) {
 
 size_t SolidState::memory_bytes() const {
   return sizeof(SolidState) +
-         (rest_shape.capacity() + rest_volume.capacity() + force.capacity() + stretch_limit2.capacity() +
+         (rest_shape.capacity() + rest_volume.capacity() + gram.capacity() + force.capacity() + stretch_limit2.capacity() +
           crush_limit2.capacity()) * sizeof(double) +
          (corners.capacity() + spring_tet_offset.capacity() + spring_tets.capacity() + residual.capacity() +
           node_tet_offset.capacity() + node_tets.capacity() + patch_slot.capacity() + patch_tets.capacity() +
@@ -214,6 +227,7 @@ void create_solid(tofu_world& w) {
   s->law = solid_law(w.def.material);
   const size_t tets = mesh.tet_count();
   s->rest_shape.assign(8 * kRestEntries * ((tets + 7) / 8), 0.0);
+  s->gram.assign(8 * kGramEntries * ((tets + 7) / 8), 0.0);
   s->rest_volume.resize(tets);
   s->corners.resize(4 * tets);
   for (size_t k = 0; k < 4 * tets; ++k) s->corners[k] = 3 * mesh.tets[k];
@@ -285,12 +299,12 @@ void create_solid(tofu_world& w) {
 
 void compute_solid_forces(tofu_world& w, bool energy) {
   SolidState& s = *w.solid;
-  const double e = accumulate(w, w.positions.data(), w.velocities.data(), true, energy, s.force.data());
+  const double e = accumulate(w, w.positions.data(), w.velocities.data(), true, energy, s.force.data(), false, true);
   if (energy) s.elastic_energy = e;
 }
 
-void compute_solid_substep_forces(tofu_world& w) {
-  accumulate(w, w.positions.data(), w.velocities.data(), true, false, w.solid->force.data(), true);
+void compute_solid_substep_forces(tofu_world& w, bool first) {
+  accumulate(w, w.positions.data(), w.velocities.data(), true, false, w.solid->force.data(), true, true, !first);
 }
 
 void integrate_solid(tofu_world& w) {

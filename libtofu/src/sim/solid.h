@@ -47,6 +47,19 @@ struct SolidLaw {
 };
 SolidLaw solid_law(const tofu_material& m);
 
+// Where the viscous stress takes the strain rate from (sim/solid_law.h):
+// the velocities, G = D_s^T D_v + D_v^T D_s; or, within a tick's substeps
+// after the first, the change of each tet's edge Gram matrix
+// Q = D_s^T D_s since the last substep's pass, G h = Q - Q_last, which reads
+// no velocities. Symplectic Euler moved every free node by exactly h v
+// since that pass, so Q - Q_last = h G - h^2 D_v^T D_v: the same rate to
+// O(h), and the same explicit treatment at the same time level.
+enum class Viscous { kOff, kFromVelocities, kFromGram };
+
+// What a pass keeps of a tet's current shape for the next substep: the Gram
+// matrix of its edges (Q00 Q01 Q02 Q11 Q12 Q22).
+constexpr int kGramEntries = 6;
+
 // One pass of the element law over tets [first, last): what it reads and
 // writes (solid.cpp, and its vector loop in solid_avx2.cpp).
 struct SolidPass {
@@ -55,10 +68,15 @@ struct SolidPass {
   const double* rest_shape;     // SolidState::rest_shape
   const double* rest_volume;
   const double* x;              // positions, 3 per node
-  const double* v;              // velocities (read when viscous)
+  const double* v;              // velocities (read with kFromVelocities)
   double* out;                  // 3 per node, summed into in tet order
   double mu, lambda, eta;
-  bool elastic, energy_wanted, viscous;
+  bool elastic, energy_wanted;
+  Viscous viscous;
+  // SolidState::gram: read (the last pass's) with kFromGram, and written with
+  // kFromGram or when not null: null for a pass at other positions (the stable step's).
+  double* gram = nullptr;
+  double eta_over_h = 0;        // with kFromGram
   double energy = 0;            // elastic, of the intact tets, summed in tet order (with energy_wanted)
 };
 // The vector loops over whole packs of four (eight) tets from `first` (a
@@ -101,6 +119,11 @@ struct SolidState {
   // eight (or four) tets with one load. Zero past the last tet.
   std::vector<double> rest_shape;
   std::vector<double> rest_volume;   // per tet, m^3
+  // Per tet, its edges' Gram matrix at the last pass at the world's
+  // positions (kGramEntries, blocks of eight as rest_shape): the substeps
+  // after a tick's first take their strain rate from its change. Derived:
+  // every tick's first substep remakes it from the velocities' pass.
+  mutable std::vector<double> gram;
   // Per tet, its four nodes as where their coordinates start (3 x node), so
   // a pass addresses a corner's x, v and force without a multiply (3 x
   // node fits: meshes stay far below 2^32 / 3 nodes, kMaxLatticeNodes).
@@ -150,8 +173,10 @@ void create_solid(tofu_world& w);
 void compute_solid_forces(tofu_world& w, bool energy);
 
 // The same within a tick's substeps, where the tets' intact flags of the
-// tick's first pass still hold.
-void compute_solid_substep_forces(tofu_world& w);
+// tick's first pass still hold: the first substep's viscosity from the
+// velocities, the later ones' from the change of the tets' Gram matrices
+// since the last substep (`first` false).
+void compute_solid_substep_forces(tofu_world& w, bool first = true);
 
 // The first substep's forces from the closing pass's, remade only at the
 // nodes whose tets a body moved a corner of (w.force_cache.moved()): the

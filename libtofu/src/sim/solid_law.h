@@ -9,6 +9,7 @@
 // in for another's at link time.
 #pragma once
 
+#include "sim/solid.h"
 #include "sim/wide.h"
 
 namespace tofu {
@@ -23,6 +24,7 @@ inline T dot3(T a0, T b0, T a1, T b1, T a2, T b2) {
 template <class T>
 struct TetLaw {
   T mu, lambda, eta;
+  T eta_over_h;  // eta / the substep: the viscosity from the edges' Gram matrices (kFromGram)
 };
 
 // What the law keeps of a tet's rest shape D_m (columns: its edges from
@@ -31,9 +33,11 @@ struct TetLaw {
 constexpr int kRestEntries = 7;
 
 // The forces f[c][i] of one tet (or pack) on its nodes c = 0..3 from their
-// positions x[c][i] and velocities v[c][i] (viscous: use v), its rest
-// entries R and rest volume V; returns the elastic energy (with
-// `energy_wanted`; else zero: the substeps need only the forces).
+// positions x[c][i] and velocities v[c][i] (read with kFromVelocities), its
+// rest entries R and rest volume V; returns the elastic energy (with
+// `energy_wanted`; else zero: the substeps need only the forces). With
+// kFromGram `gram` holds the Gram matrix of the last pass; with kFromGram or
+// `gram_wanted` the law leaves this pass's there.
 //
 // With F = D_s B, the first Piola stress of the law (solid.h),
 //   P = mu F + p cof F + F S,  p = lambda (J - 1) - mu,
@@ -48,7 +52,7 @@ constexpr int kRestEntries = 7;
 // call it, and a call out of the pass's loop costs it its registers.
 template <class T>
 [[gnu::always_inline]] inline T tet_law(const T x[4][3], const T v[4][3], const T R[kRestEntries], T V, const TetLaw<T>& law, bool elastic,
-          bool energy_wanted, bool viscous, T f[4][3]) {
+          bool energy_wanted, Viscous viscous, bool gram_wanted, T gram[kGramEntries], T f[4][3]) {
   const T zero = T(0.0), one = T(1.0), half = T(0.5), three = T(3.0), sixth = T(1.0 / 6.0);
   T d[3][3];  // d[k][i]: edge k (node k+1 - node 0), component i: column k of D_s
   for (int k = 0; k < 3; ++k)
@@ -58,6 +62,7 @@ template <class T>
   T K[3][3];  // mu M + eta M G M (symmetric)
   T C[3][3];  // C[j]: column j of cof D_s, the cross product of the other two edges
   T p6 = zero, energy = zero;
+  T q_change[3][3];  // Q - Q_last (kFromGram)
   if (elastic) {
     for (int j = 0; j < 3; ++j) {
       const int a = (j + 1) % 3, b = (j + 2) % 3;
@@ -81,23 +86,39 @@ template <class T>
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) K[a][b] = zero;
   }
-  if (viscous) {
-    T e[3][3];  // velocity differences: columns of D_v
-    for (int k = 0; k < 3; ++k)
-      for (int i = 0; i < 3; ++i) e[k][i] = v[k + 1][i] - v[0][i];
-    T G[3][3];  // symmetric
-    for (int a = 0; a < 3; ++a)
-      for (int b = a; b < 3; ++b) {
-        const T de = dot3(d[a][0], e[b][0], d[a][1], e[b][1], d[a][2], e[b][2]);
-        const T ed = dot3(e[a][0], d[b][0], e[a][1], d[b][1], e[a][2], d[b][2]);
-        G[a][b] = G[b][a] = de + ed;
+  if (viscous == Viscous::kFromGram || gram_wanted) {
+    for (int a = 0, k = 0; a < 3; ++a)
+      for (int b = a; b < 3; ++b, ++k) {
+        const T q = dot3(d[a][0], d[b][0], d[a][1], d[b][1], d[a][2], d[b][2]);
+        const T last = gram[k];
+        gram[k] = q;
+        if (viscous == Viscous::kFromGram) q_change[a][b] = q_change[b][a] = q - last;
       }
+  }
+  if (viscous != Viscous::kOff) {
+    T G[3][3];  // symmetric: 2 dE/dt in the rest frame's edges, times h with kFromGram
+    T eta = law.eta;
+    if (viscous == Viscous::kFromGram) {
+      eta = law.eta_over_h;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) G[a][b] = q_change[a][b];
+    } else {
+      T e[3][3];  // velocity differences: columns of D_v
+      for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 3; ++i) e[k][i] = v[k + 1][i] - v[0][i];
+      for (int a = 0; a < 3; ++a)
+        for (int b = a; b < 3; ++b) {
+          const T de = dot3(d[a][0], e[b][0], d[a][1], e[b][1], d[a][2], e[b][2]);
+          const T ed = dot3(e[a][0], d[b][0], e[a][1], d[b][1], e[a][2], d[b][2]);
+          G[a][b] = G[b][a] = de + ed;
+        }
+    }
     T MG[3][3];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) MG[a][b] = dot3(M[a][0], G[0][b], M[a][1], G[1][b], M[a][2], G[2][b]);
     for (int a = 0; a < 3; ++a)
       for (int b = a; b < 3; ++b) {
-        K[a][b] = mul_add(law.eta, dot3(MG[a][0], M[0][b], MG[a][1], M[1][b], MG[a][2], M[2][b]), K[a][b]);
+        K[a][b] = mul_add(eta, dot3(MG[a][0], M[0][b], MG[a][1], M[1][b], MG[a][2], M[2][b]), K[a][b]);
         if (b != a) K[b][a] = K[a][b];
       }
   }

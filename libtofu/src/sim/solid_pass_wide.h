@@ -27,10 +27,13 @@ inline void load_corner(const double* base, const uint32_t* n, int c, W out[3]) 
   }
 }
 
-template <class W, bool kGathers = false>
-size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
+// The loop of one viscosity and Gram matrix choice (kViscous, kGramKept:
+// p.viscous and p.gram != nullptr), each its own straight code.
+template <class W, bool kGathers, Viscous kViscous, bool kGramKept>
+size_t solid_pass_wide_as(SolidPass& p, size_t first, size_t last) {
   constexpr int L = W::kLanes;
-  const TetLaw<W> law{W(p.mu), W(p.lambda), W(p.eta)};
+  const TetLaw<W> law{W(p.mu), W(p.lambda), W(p.eta), W(p.eta_over_h)};
+  constexpr bool from_velocities = kViscous == Viscous::kFromVelocities, gram_kept = kGramKept;
   size_t t = first;
   for (; t + L <= last; t += L) {
     const uint8_t* intact = p.intact + t;
@@ -41,14 +44,19 @@ size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
     W x[4][3], v[4][3], R[kRestEntries], f[4][3];
     for (int c = 0; c < 4; ++c) {
       load_corner<kGathers>(p.x, n, c, x[c]);
-      if (p.viscous) {
+      if (from_velocities) {
         load_corner<kGathers>(p.v, n, c, v[c]);
       } else {
         v[c][0] = v[c][1] = v[c][2] = W(0.0);
       }
     }
     for (int k = 0; k < kRestEntries; ++k) R[k] = W::load(p.rest_shape + rest_index(t, k, kRestEntries));
-    const W energy = tet_law(x, v, R, W::load(p.rest_volume + t), law, p.elastic, p.energy_wanted, p.viscous, f);
+    W gram[kGramEntries];
+    if (kViscous == Viscous::kFromGram)
+      for (int k = 0; k < kGramEntries; ++k) gram[k] = W::load(p.gram + rest_index(t, k, kGramEntries));
+    const W energy = tet_law(x, v, R, W::load(p.rest_volume + t), law, p.elastic, p.energy_wanted, kViscous, gram_kept, gram, f);
+    if (gram_kept)
+      for (int k = 0; k < kGramEntries; ++k) gram[k].store(p.gram + rest_index(t, k, kGramEntries));
     // Each corner's x and y forces stored as (x, y) pairs, lane by lane
     // (pair_slot), so a node's sum takes its pair with one plain load.
     alignas(64) double e[L], fxy[4][2 * L], fz[4][L];
@@ -71,15 +79,34 @@ size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
   return t;
 }
 
+template <class W, bool kGathers = false>
+size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
+  const bool kept = p.gram != nullptr;
+  switch (p.viscous) {
+    case Viscous::kFromGram:
+      return solid_pass_wide_as<W, kGathers, Viscous::kFromGram, true>(p, first, last);
+    case Viscous::kFromVelocities:
+      return kept ? solid_pass_wide_as<W, kGathers, Viscous::kFromVelocities, true>(p, first, last)
+                  : solid_pass_wide_as<W, kGathers, Viscous::kFromVelocities, false>(p, first, last);
+    case Viscous::kOff:
+      break;
+  }
+  return kept ? solid_pass_wide_as<W, kGathers, Viscous::kOff, true>(p, first, last)
+              : solid_pass_wide_as<W, kGathers, Viscous::kOff, false>(p, first, last);
+}
+
 // The corner forces of tets list[0 .. count), L at a time, into
 // forces + 12 k for the k-th of the list (elastic and viscous as p says,
-// no energy): the tets a mend of the first substep needs (solid_patch.cpp).
+// from the velocities; no energy), and their Gram matrices into p.gram when
+// not null: the tets a mend of the first substep needs (solid_patch.cpp).
 // Returns how many it did (whole packs); the lanes are independent, so each
 // tet's forces have the bits of the pass above.
 template <class W>
 size_t solid_tets_wide(const SolidPass& p, const uint32_t* list, size_t count, double* forces) {
   constexpr int L = W::kLanes;
-  const TetLaw<W> law{W(p.mu), W(p.lambda), W(p.eta)};
+  const TetLaw<W> law{W(p.mu), W(p.lambda), W(p.eta), W(p.eta_over_h)};
+  const bool viscous = p.viscous == Viscous::kFromVelocities;
+  const Viscous from = viscous ? Viscous::kFromVelocities : Viscous::kOff;
   size_t k = 0;
   for (; k + L <= count; k += L) {
     W x[4][3], v[4][3], R[kRestEntries], f[4][3];
@@ -87,7 +114,7 @@ size_t solid_tets_wide(const SolidPass& p, const uint32_t* list, size_t count, d
       const double* at[L];
       for (int j = 0; j < L; ++j) at[j] = p.x + p.corners[4 * size_t(list[k + j]) + c];
       load_points(at, x[c]);
-      if (p.viscous) {
+      if (viscous) {
         for (int j = 0; j < L; ++j) at[j] = p.v + p.corners[4 * size_t(list[k + j]) + c];
         load_points(at, v[c]);
       } else {
@@ -100,10 +127,16 @@ size_t solid_tets_wide(const SolidPass& p, const uint32_t* list, size_t count, d
       R[e] = W::load(entry);
     }
     for (int j = 0; j < L; ++j) entry[j] = p.rest_volume[list[k + j]];
-    tet_law(x, v, R, W::load(entry), law, p.elastic, false, p.viscous, f);
+    W gram[kGramEntries];
+    tet_law(x, v, R, W::load(entry), law, p.elastic, false, from, p.gram != nullptr, gram, f);
     alignas(64) double fs[4][3][L];  // fs[c][i][j]
     for (int c = 0; c < 4; ++c)
       for (int i = 0; i < 3; ++i) f[c][i].store(fs[c][i]);
+    if (p.gram)
+      for (int e = 0; e < kGramEntries; ++e) {
+        gram[e].store(entry);
+        for (int j = 0; j < L; ++j) p.gram[rest_index(list[k + j], e, kGramEntries)] = entry[j];
+      }
     for (int j = 0; j < L; ++j)
       for (int c = 0; c < 4; ++c)
         for (int i = 0; i < 3; ++i) forces[12 * (k + j) + 3 * c + i] = fs[c][i][j];

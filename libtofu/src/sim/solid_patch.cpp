@@ -89,9 +89,11 @@ void patch_solid_forces(tofu_world& w) {
 
   // Every intact tet of those nodes once, listed first, then evaluated by
   // the vector loops (each tet the same bits as in a full pass).
-  const SolidPass pass{s.corners.data(), s.intact.data(), s.rest_shape.data(), s.rest_volume.data(),
-                       w.positions.data(), w.velocities.data(), nullptr, s.law.mu, s.law.lambda, s.law.eta,
-                       true, false, s.law.eta > 0};
+  // (Their Gram matrices too: the next substep's viscosity starts from them.)
+  SolidPass pass{s.corners.data(), s.intact.data(), s.rest_shape.data(), s.rest_volume.data(),
+                 w.positions.data(), w.velocities.data(), nullptr, s.law.mu, s.law.lambda, s.law.eta,
+                 true, false, s.law.eta > 0 ? Viscous::kFromVelocities : Viscous::kOff};
+  if (s.law.eta > 0) pass.gram = s.gram.data();
   s.patch_tets.clear();
   for (uint32_t i : nodes)
     for (uint32_t k = offset[i]; k < offset[i + 1]; ++k) {

@@ -55,19 +55,20 @@ void spring_forces_for_substep(tofu_world& w) {
 }
 
 // The solid's element forces for a substep: the first of a tick mends the
-// closing pass's where bodies moved nodes.
-void solid_forces_for_substep(tofu_world& w) {
-  if (w.force_cache.current() && carry_solid_forces())
+// closing pass's where bodies moved nodes; the later ones take their
+// viscosity from the tets' change of shape since the last substep.
+void solid_forces_for_substep(tofu_world& w, bool first) {
+  if (first && w.force_cache.current() && carry_solid_forces())
     patch_solid_forces(w);
   else
-    compute_solid_substep_forces(w);
+    compute_solid_substep_forces(w, first);
 }
 
 // Step 3 once, with h = tau / substeps, by the world's integrator.
-tofu_status integrate_substep(tofu_world& w, const Integrator& integrator) {
+tofu_status integrate_substep(tofu_world& w, const Integrator& integrator, bool first) {
   tofu_status s = TOFU_OK;
   if (w.solid) {  // the solid model: its elements' forces, then symplectic Euler
-    solid_forces_for_substep(w);
+    solid_forces_for_substep(w, first);
     integrate_solid(w);
   } else {
     if (integrator.spring_pass) spring_forces_for_substep(w);
@@ -120,7 +121,7 @@ tofu_status advance(tofu_world& w, Stopwatch& clock, StageTimes& times, size_t& 
   bool any_sliding = false;
   for (const Contact& c : w.contacts) any_sliding |= c.hold == kSliding;
   for (uint32_t k = 0; k < w.def.substeps; ++k) {
-    if (tofu_status s = integrate_substep(w, integrator); s != TOFU_OK) return s;
+    if (tofu_status s = integrate_substep(w, integrator, k == 0); s != TOFU_OK) return s;
     if (any_sliding) project_sliding_contacts(w);
   }
   times.substeps = clock.lap();

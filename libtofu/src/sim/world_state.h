@@ -79,11 +79,13 @@
   X(cut_length_squared)
 
 // The solid model's SolidState (sim/solid.h), TOFU_MODEL_SOLID only: none
-// of it is state. Its element forces, intact flags and residual springs
-// derive from the positions, velocities and spring_alive (the tick remakes
-// them when the force cache is not current); the rest is made at creation.
+// of it is state. Its element forces, intact flags, residual springs and
+// the tets' Gram matrices derive from the positions, velocities and
+// spring_alive (the tick remakes them when the force cache is not current,
+// the Gram matrices at every tick's first substep); the rest is made at creation.
 #define TOFU_SOLID_DERIVED(X) \
   X(force)                    \
+  X(gram)                     \
   X(intact)                   \
   X(residual)                 \
   X(is_residual)              \
