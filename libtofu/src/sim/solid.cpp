@@ -133,6 +133,23 @@ double accumulate(const tofu_world& w, const double* x, const double* v, bool el
   return total;
 }
 
+// The signed volume of every tet at positions x into volume: the widest
+// vector loop the CPU has, then the narrower ones, then the scalar law.
+void tet_volumes(const SolidState& s, const double* x, size_t tets, double* volume) {
+  size_t done = 0;
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+  if (use_avx512()) done = solid_volumes_avx512(s.corners.data(), x, done, tets, volume);
+  if (use_avx2_fma()) done = solid_volumes_avx2(s.corners.data(), x, done, tets, volume);
+#endif
+  for (; done < tets; ++done) {
+    const uint32_t* n = &s.corners[4 * done];
+    double at[4][3];
+    for (int c = 0; c < 4; ++c)
+      for (int i = 0; i < 3; ++i) at[c][i] = x[n[c] + i];
+    volume[done] = tet_signed_volume(at);
+  }
+}
+
 // Whether alive spring e has no intact tet.
 bool orphaned(const tofu_mesh& mesh, const SolidState& s, const uint8_t* alive, uint32_t e) {
   for (uint32_t k = s.spring_tet_offset[e]; k < s.spring_tet_offset[e + 1]; ++k)
@@ -212,7 +229,7 @@ SolidLaw solid_law(const tofu_material& m) {
 
 size_t SolidState::memory_bytes() const {
   return sizeof(SolidState) +
-         (rest_shape.capacity() + rest_volume.capacity() + gram.capacity() + force.capacity() + stretch_limit2.capacity() +
+         (rest_shape.capacity() + rest_volume.capacity() + gram.capacity() + volume.capacity() + force.capacity() + stretch_limit2.capacity() +
           crush_limit2.capacity()) * sizeof(double) +
          (corners.capacity() + spring_tet_offset.capacity() + spring_tets.capacity() + residual.capacity() +
           node_tet_offset.capacity() + node_tets.capacity() + patch_slot.capacity() + patch_tets.capacity() +
@@ -229,6 +246,7 @@ void create_solid(tofu_world& w) {
   s->rest_shape.assign(8 * kRestEntries * ((tets + 7) / 8), 0.0);
   s->gram.assign(8 * kGramEntries * ((tets + 7) / 8), 0.0);
   s->rest_volume.resize(tets);
+  s->volume.resize(tets);
   s->corners.resize(4 * tets);
   for (size_t k = 0; k < 4 * tets; ++k) s->corners[k] = 3 * mesh.tets[k];
   const double* x = mesh.rest_positions.data();
@@ -345,13 +363,14 @@ size_t cut_solid(tofu_world& w) {
   }
   // A tet crushed to less than 1 - crush_strain of its volume (or turned
   // inside out) breaks too, at its shortest edge: its edges alone can stay
-  // within their limits while it folds flat.
+  // within their limits while it folds flat. The volumes first, by the
+  // vector loops (a pure function of the positions), then the decisions in
+  // tet order, since a break can leave a later tet no longer intact.
   const double least_volume = 1 - w.def.material.crush_strain;
+  double* volume = w.solid->volume.data();
+  tet_volumes(s, x, mesh.tet_count(), volume);
   for (size_t t = 0; t < mesh.tet_count(); ++t) {
-    if (!intact(mesh, alive, t)) continue;
-    const uint32_t* n = &mesh.tets[4 * t];
-    const double volume = tet_volume(x + 3 * size_t(n[0]), x + 3 * size_t(n[1]), x + 3 * size_t(n[2]), x + 3 * size_t(n[3]));
-    if (volume >= least_volume * s.rest_volume[t]) continue;
+    if (volume[t] >= least_volume * s.rest_volume[t] || !intact(mesh, alive, t)) continue;
     uint32_t shortest = 0;
     double least = HUGE_VAL;
     for (int k = 0; k < 6; ++k) {

@@ -95,6 +95,12 @@ bool gathers_fast();
 size_t solid_tets_avx2(const SolidPass& p, const uint32_t* list, size_t count, double* forces);
 size_t solid_tets_avx512(const SolidPass& p, const uint32_t* list, size_t count, double* forces);
 
+// The signed volumes of tets [first, last) (first a multiple of 4 (8)) at
+// positions x, for the crush test; each returns where the narrower loop
+// takes over.
+size_t solid_volumes_avx2(const uint32_t* corners, const double* x, size_t first, size_t last, double* volume);
+size_t solid_volumes_avx512(const uint32_t* corners, const double* x, size_t first, size_t last, double* volume);
+
 // A mesh of more than 2 kTetsPerChunk tets runs its element passes in
 // chunks of about this many, which the worker pool shares out
 // (tofu_world_def.threads); a smaller one in one pass, as one chunk.
@@ -135,6 +141,7 @@ struct SolidState {
   mutable std::vector<uint8_t> intact;
   // The passes' chunks and their sums (scratch: mutable).
   mutable std::vector<SolidChunk> chunks;
+  std::vector<double> volume;        // cut_solid's scratch: each tet's signed volume, m^3
   mutable std::vector<double> chunk_sums;
   std::vector<uint32_t> spring_tet_offset, spring_tets;  // the tets of each spring (CSR)
   // The tets of each node as 4 x tet + corner, in ascending tet order (CSR),

@@ -8,6 +8,9 @@
 
 namespace tofu {
 size_t solid_pass_avx2(SolidPass& p, size_t first, size_t last) { return solid_pass_wide<Wide4>(p, first, last); }
+size_t solid_volumes_avx2(const uint32_t* corners, const double* x, size_t first, size_t last, double* volume) {
+  return solid_volumes_wide<Wide4>(corners, x, first, last, volume);
+}
 size_t solid_tets_avx2(const SolidPass& p, const uint32_t* list, size_t count, double* forces) {
   return solid_tets_wide<Wide4>(p, list, count, forces);
 }

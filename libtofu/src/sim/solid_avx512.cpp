@@ -10,6 +10,10 @@ namespace tofu {
 size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last) {
   return gathers_fast() ? solid_pass_wide<Wide8, true>(p, first, last) : solid_pass_wide<Wide8>(p, first, last);
 }
+size_t solid_volumes_avx512(const uint32_t* corners, const double* x, size_t first, size_t last, double* volume) {
+  return gathers_fast() ? solid_volumes_wide<Wide8, true>(corners, x, first, last, volume)
+                        : solid_volumes_wide<Wide8>(corners, x, first, last, volume);
+}
 size_t solid_tets_avx512(const SolidPass& p, const uint32_t* list, size_t count, double* forces) {
   return solid_tets_wide<Wide8>(p, list, count, forces);
 }

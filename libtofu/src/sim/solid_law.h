@@ -133,5 +133,16 @@ template <class T>
   return energy;
 }
 
+// The signed volume of a tet (or pack) from its corners x[c][i], which the
+// fracture's crush test compares with its rest volume: the operations of
+// mesh/finish.cpp's tet_volume, in its order, so the same bits.
+template <class T>
+inline T tet_signed_volume(const T x[4][3]) {
+  T ab[3], ac[3], ad[3];
+  for (int i = 0; i < 3; ++i) ab[i] = x[1][i] - x[0][i], ac[i] = x[2][i] - x[0][i], ad[i] = x[3][i] - x[0][i];
+  return (ab[0] * (ac[1] * ad[2] - ac[2] * ad[1]) - ab[1] * (ac[0] * ad[2] - ac[2] * ad[0]) +
+          ab[2] * (ac[0] * ad[1] - ac[1] * ad[0])) / T(6.0);
+}
+
 }  // namespace
 }  // namespace tofu

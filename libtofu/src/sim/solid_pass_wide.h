@@ -95,6 +95,21 @@ size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
               : solid_pass_wide_as<W, kGathers, Viscous::kOff, false>(p, first, last);
 }
 
+// The signed volumes of tets [first, last) into volume[t], L at a time
+// (first a multiple of L): the crush test's (cut_solid, solid.cpp), every
+// tet, intact or not. Returns where the scalar loop takes over.
+template <class W, bool kGathers = false>
+size_t solid_volumes_wide(const uint32_t* corners, const double* x, size_t first, size_t last, double* volume) {
+  constexpr int L = W::kLanes;
+  size_t t = first;
+  for (; t + L <= last; t += L) {
+    W at[4][3];
+    for (int c = 0; c < 4; ++c) load_corner<kGathers>(x, corners + 4 * t, c, at[c]);
+    tet_signed_volume(at).store(volume + t);
+  }
+  return t;
+}
+
 // The corner forces of tets list[0 .. count), L at a time, into
 // forces + 12 k for the k-th of the list (elastic and viscous as p says,
 // from the velocities; no energy), and their Gram matrices into p.gram when

@@ -185,6 +185,7 @@ struct Wide8 {
 inline Wide8 operator+(Wide8 a, Wide8 b) { return _mm512_add_pd(a.v, b.v); }
 inline Wide8 operator-(Wide8 a, Wide8 b) { return _mm512_sub_pd(a.v, b.v); }
 inline Wide8 operator*(Wide8 a, Wide8 b) { return _mm512_mul_pd(a.v, b.v); }
+inline Wide8 operator/(Wide8 a, Wide8 b) { return _mm512_div_pd(a.v, b.v); }
 inline Wide8 mul_add(Wide8 a, Wide8 b, Wide8 c) { return _mm512_fmadd_pd(a.v, b.v, c.v); }
 inline Wide8 neg_mul_add(Wide8 a, Wide8 b, Wide8 c) { return _mm512_fnmadd_pd(a.v, b.v, c.v); }
 inline Wide8 interleave_low(Wide8 a, Wide8 b) { return _mm512_unpacklo_pd(a.v, b.v); }

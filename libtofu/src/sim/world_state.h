@@ -90,7 +90,8 @@
   X(residual)                 \
   X(is_residual)              \
   X(chunks)                   \
-  X(chunk_sums)
+  X(chunk_sums)               \
+  X(volume)
 #define TOFU_SOLID_CONSTANT(X) \
   X(rest_shape)                \
   X(rest_volume)               \
