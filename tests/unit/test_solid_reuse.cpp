@@ -5,6 +5,8 @@
 // every substep a full pass: the stick pressed past the yield ends in the
 // same state both ways, on the cube (its tets in one chunk) and on a wide
 // box (several chunks) on one and two threads.
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
@@ -92,4 +94,55 @@ TEST(SolidReuse, ChunkedBoxPressGivesTheBitsOfFullPassesOnOneAndTwoThreads) {
     def.threads = threads;
     expect_same_bits(press(mesh.get(), def, false), press(mesh.get(), def, true));
   }
+}
+
+// The substeps after a tick's first take the viscous strain rate from the
+// change of each tet's edge Gram matrix since the last substep, not from
+// the velocities (sim/solid.h: Viscous::kFromGram): the same rate to O(h).
+// A free cube set ringing by a stretch, at ten times the default viscosity,
+// loses its kinetic energy as fast either way (TOFU_VISCOSITY_FROM_VELOCITIES=1:
+// every substep from the velocities), to 1e-4 of it.
+namespace {
+
+std::vector<double> ringing_kinetic_energy(bool from_velocities) {
+  if (from_velocities) setenv("TOFU_VISCOSITY_FROM_VELOCITIES", "1", 1);
+  MeshPtr mesh = build_mesh(tofu_mesh_def_default());
+  tofu_world_def def = tofu_world_def_default();
+  def.material.viscosity = 20;
+  def.gravity[1] = 0;
+  def.features &= ~uint32_t(TOFU_FEATURE_GROUND | TOFU_FEATURE_CUTTING);
+  WorldPtr w = make_world(mesh.get(), def);
+  const size_t n = tofu_world_node_count(w.get());
+  const double* x0 = tofu_mesh_rest_positions(mesh.get());
+  double centre = 0;
+  for (size_t i = 0; i < n; ++i) centre += x0[3 * i] / double(n);
+  std::vector<double> v(3 * n, 0.0);
+  for (size_t i = 0; i < n; ++i) v[3 * i] = 2.0 * (x0[3 * i] - centre);  // a strain rate of 2 /s along x
+  EXPECT_EQ(tofu_world_set_state(w.get(), nullptr, v.data()), TOFU_OK);
+  const double* mass = tofu_world_masses(w.get());
+  std::vector<double> kinetic;
+  for (int t = 0; t <= 150; ++t) {
+    const double* u = tofu_world_velocities(w.get());
+    double k = 0;
+    for (size_t i = 0; i < 3 * n; ++i) k += 0.5 * mass[i / 3] * u[i] * u[i];
+    kinetic.push_back(k);
+    EXPECT_EQ(tofu_world_step(w.get(), 1), TOFU_OK) << tofu_last_error();
+  }
+  unsetenv("TOFU_VISCOSITY_FROM_VELOCITIES");
+  return kinetic;
+}
+
+}  // namespace
+
+TEST(SolidReuse, TheLaterSubstepsViscosityFromTheTetsChangeOfShapeDampsAsTheVelocitiesDo) {
+  SKIP_WITHOUT_HOOKS();
+  const std::vector<double> from_gram = ringing_kinetic_energy(false), from_velocities = ringing_kinetic_energy(true);
+  ASSERT_EQ(from_gram.size(), from_velocities.size());
+  const double k0 = from_velocities.front();
+  ASSERT_GT(k0, 0.0);
+  EXPECT_LT(from_velocities.back(), 0.01 * k0);  // the viscosity took most of it
+  double worst = 0;
+  for (size_t t = 0; t < from_gram.size(); ++t) worst = std::max(worst, std::abs(from_gram[t] - from_velocities[t]));
+  EXPECT_LT(worst, 1e-4 * k0);
+  EXPECT_GT(worst, 0.0);  // and it is the other rate, not the same code
 }

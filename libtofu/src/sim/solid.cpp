@@ -321,8 +321,17 @@ void compute_solid_forces(tofu_world& w, bool energy) {
   if (energy) s.elastic_energy = e;
 }
 
+bool viscosity_from_gram() {
+#if TOFU_TEST_HOOKS
+  return std::getenv("TOFU_VISCOSITY_FROM_VELOCITIES") == nullptr;
+#else
+  return true;
+#endif
+}
+
 void compute_solid_substep_forces(tofu_world& w, bool first) {
-  accumulate(w, w.positions.data(), w.velocities.data(), true, false, w.solid->force.data(), true, true, !first);
+  accumulate(w, w.positions.data(), w.velocities.data(), true, false, w.solid->force.data(), true, true,
+             !first && viscosity_from_gram());
 }
 
 void integrate_solid(tofu_world& w) {

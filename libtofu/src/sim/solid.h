@@ -192,6 +192,11 @@ void patch_solid_forces(tofu_world& w);
 // Makes s.node_tet_offset and s.node_tets and the patch's scratch.
 void build_node_tets(SolidState& s, const tofu_mesh& mesh);
 
+// Whether the substeps after a tick's first take their viscosity from the
+// tets' Gram matrices: always, but in a build with TOFU_TEST_HOOKS while
+// TOFU_VISCOSITY_FROM_VELOCITIES is unset (read at every call).
+bool viscosity_from_gram();
+
 // Whether the first substep starts from the closing pass's forces: always,
 // but in a build with TOFU_TEST_HOOKS while TOFU_FRESH_SPRING_FORCES is unset
 // (read at every call, so that a test can run both ways in one process).
