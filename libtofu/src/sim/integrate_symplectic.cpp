@@ -10,7 +10,11 @@ namespace tofu {
 void compute_damping_decay(tofu_world& w) {
   const size_t n = w.masses.size();
   w.damping_decay.resize(n);
-  for (size_t i = 0; i < n; ++i) w.damping_decay[i] = 1.0 / (1.0 + w.damping[i] * w.substep / w.masses[i]);
+  w.substep_over_mass.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    w.damping_decay[i] = 1.0 / (1.0 + w.damping[i] * w.substep / w.masses[i]);
+    w.substep_over_mass[i] = w.substep / w.masses[i];
+  }
 }
 
 void integrate_symplectic_euler(tofu_world& w) {
@@ -23,7 +27,7 @@ void integrate_symplectic_euler(tofu_world& w) {
     if (hold[i] == kStuck) continue;
     double f[3];
     node_force(w, i, f);
-    const double to_velocity = h / w.masses[i], decay = w.damping_decay[i];
+    const double to_velocity = w.substep_over_mass[i], decay = w.damping_decay[i];
     for (int d = 0; d < 3; ++d) {
       v[3 * i + d] = (v[3 * i + d] + f[d] * to_velocity) * decay;
       x[3 * i + d] += h * v[3 * i + d];

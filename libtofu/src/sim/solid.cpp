@@ -344,7 +344,7 @@ void integrate_solid(tofu_world& w) {
   const double* g = w.def.gravity;
   for (size_t i = 0; i < n; ++i) {
     if (hold[i] == kStuck) continue;
-    const double to_velocity = h / w.masses[i], decay = w.damping_decay[i];
+    const double to_velocity = w.substep_over_mass[i], decay = w.damping_decay[i];
     for (int d = 0; d < 3; ++d) {
       v[3 * i + d] = (v[3 * i + d] + (f[3 * i + d] * to_velocity + h * g[d])) * decay;
       x[3 * i + d] += h * v[3 * i + d];

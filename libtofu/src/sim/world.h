@@ -130,6 +130,8 @@ struct tofu_world {
   std::unique_ptr<tofu::XpbdState> xpbd;    // TOFU_INTEGRATOR_XPBD only
   // Symplectic Euler and XPBD: per node exp(-c h / m), the damping over a substep.
   std::vector<double> damping_decay;
+  // Symplectic Euler: per node h / m, so a substep divides nothing.
+  std::vector<double> substep_over_mass;
   // TOFU_MODEL_SOLID only: the elements, their forces and fracture limits
   // (sim/solid.h). The paper model's spring arrays above stay empty then.
   std::unique_ptr<tofu::SolidState> solid;

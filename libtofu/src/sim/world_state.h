@@ -76,6 +76,7 @@
   X(exponential.first_spring)           \
   X(exponential.reach)                  \
   X(damping_decay)                      \
+  X(substep_over_mass)                  \
   X(cut_length_squared)
 
 // The solid model's SolidState (sim/solid.h), TOFU_MODEL_SOLID only: none
