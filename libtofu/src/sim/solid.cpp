@@ -315,9 +315,10 @@ void create_solid(tofu_world& w) {
   w.solid = std::move(s);
 }
 
-void compute_solid_forces(tofu_world& w, bool energy) {
+void compute_solid_forces(tofu_world& w, bool energy, bool intact_current) {
   SolidState& s = *w.solid;
-  const double e = accumulate(w, w.positions.data(), w.velocities.data(), true, energy, s.force.data(), false, true);
+  const double e =
+      accumulate(w, w.positions.data(), w.velocities.data(), true, energy, s.force.data(), intact_current, true);
   if (energy) s.elastic_energy = e;
 }
 

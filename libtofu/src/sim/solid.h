@@ -176,8 +176,10 @@ void create_solid(tofu_world& w);
 
 // The element forces (elastic + viscous) of every intact tet at the
 // world's positions and velocities, summed per node into solid.force; with
-// `energy` also the elastic energy.
-void compute_solid_forces(tofu_world& w, bool energy);
+// `energy` also the elastic energy. `intact_current`: no edge broke since
+// the last pass made the intact flags (the closing pass of a tick that cut
+// nothing), so they are not remade.
+void compute_solid_forces(tofu_world& w, bool energy, bool intact_current = false);
 
 // The same within a tick's substeps, where the tets' intact flags of the
 // tick's first pass still hold: the first substep's viscosity from the

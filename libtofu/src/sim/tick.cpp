@@ -88,7 +88,7 @@ size_t closing_pass(tofu_world& w, const Integrator& integrator) {
   size_t cut = 0;
   if (w.solid) {  // the breaks, then the forces and energy of the final state
     if (cutting) cut = cut_solid(w);
-    compute_solid_forces(w, energy);
+    compute_solid_forces(w, energy, cut == 0);  // the substeps' intact flags hold while nothing broke
     w.force_cache.mark_current();
     if (energy) elastic = w.solid->elastic_energy;
   } else if (cutting || energy) {
