@@ -41,7 +41,8 @@ constexpr int kRestEntries = 7;
 //
 // With F = D_s B, the first Piola stress of the law (solid.h),
 //   P = mu F + p cof F + F S,  p = lambda (J - 1) - mu,
-//   S = eta B^T G B,  G = D_s^T D_v + D_v^T D_s   (2 eta times the Green strain rate),
+//   S = eta B^T G B,  G = D_s^T D_v + D_v^T D_s   (2 eta times the Green strain rate;
+//                     kFromGram: G h = Q - Q_last, Q = D_s^T D_s, sim/solid.h),
 // gives the nodal forces H = -V P B^T (column j: node j + 1; node 0 the
 // negative sum), which reduce without forming F, since
 // cof F B^T = det B cof D_s and V det B = 1/6:
@@ -90,9 +91,8 @@ template <class T>
     for (int a = 0, k = 0; a < 3; ++a)
       for (int b = a; b < 3; ++b, ++k) {
         const T q = dot3(d[a][0], d[b][0], d[a][1], d[b][1], d[a][2], d[b][2]);
-        const T last = gram[k];
+        if (viscous == Viscous::kFromGram) q_change[a][b] = q_change[b][a] = q - gram[k];
         gram[k] = q;
-        if (viscous == Viscous::kFromGram) q_change[a][b] = q_change[b][a] = q - last;
       }
   }
   if (viscous != Viscous::kOff) {
