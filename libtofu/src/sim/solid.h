@@ -47,6 +47,19 @@ struct SolidLaw {
 };
 SolidLaw solid_law(const tofu_material& m);
 
+// Where the viscous stress takes the strain rate from (sim/solid_law.h):
+// the velocities, G = D_s^T D_v + D_v^T D_s; or, within a tick's substeps
+// after the first, the change of each tet's edge Gram matrix
+// Q = D_s^T D_s since the last substep's pass, G h = Q - Q_last, which reads
+// no velocities. Symplectic Euler moved every free node by exactly h v
+// since that pass, so Q - Q_last = h G - h^2 D_v^T D_v: the same rate to
+// O(h), and the same explicit treatment at the same time level.
+enum class Viscous { kOff, kFromVelocities, kFromGram };
+
+// What a pass keeps of a tet's current shape for the next substep: the Gram
+// matrix of its edges (Q00 Q01 Q02 Q11 Q12 Q22).
+constexpr int kGramEntries = 6;
+
 // One pass of the element law over tets [first, last): what it reads and
 // writes (solid.cpp, and its vector loop in solid_avx2.cpp).
 struct SolidPass {
@@ -55,10 +68,15 @@ struct SolidPass {
   const double* rest_shape;     // SolidState::rest_shape
   const double* rest_volume;
   const double* x;              // positions, 3 per node
-  const double* v;              // velocities (read when viscous)
+  const double* v;              // velocities (read with kFromVelocities)
   double* out;                  // 3 per node, summed into in tet order
   double mu, lambda, eta;
-  bool elastic, energy_wanted, viscous;
+  bool elastic, energy_wanted;
+  Viscous viscous;
+  // SolidState::gram: read (the last pass's) with kFromGram, and written with
+  // kFromGram or when not null: null for a pass at other positions (the stable step's).
+  double* gram = nullptr;
+  double eta_over_h = 0;        // with kFromGram
   double energy = 0;            // elastic, of the intact tets, summed in tet order (with energy_wanted)
 };
 // The vector loops over whole packs of four (eight) tets from `first` (a
@@ -76,6 +94,12 @@ bool gathers_fast();
 // each returns how many it did, in whole packs.
 size_t solid_tets_avx2(const SolidPass& p, const uint32_t* list, size_t count, double* forces);
 size_t solid_tets_avx512(const SolidPass& p, const uint32_t* list, size_t count, double* forces);
+
+// The signed volumes of tets [first, last) (first a multiple of 4 (8)) at
+// positions x, for the crush test; each returns where the narrower loop
+// takes over.
+size_t solid_volumes_avx2(const uint32_t* corners, const double* x, size_t first, size_t last, double* volume);
+size_t solid_volumes_avx512(const uint32_t* corners, const double* x, size_t first, size_t last, double* volume);
 
 // A mesh of more than 2 kTetsPerChunk tets runs its element passes in
 // chunks of about this many, which the worker pool shares out
@@ -101,6 +125,11 @@ struct SolidState {
   // eight (or four) tets with one load. Zero past the last tet.
   std::vector<double> rest_shape;
   std::vector<double> rest_volume;   // per tet, m^3
+  // Per tet, its edges' Gram matrix at the last pass at the world's
+  // positions (kGramEntries, blocks of eight as rest_shape): the substeps
+  // after a tick's first take their strain rate from its change. Derived:
+  // every tick's first substep remakes it from the velocities' pass.
+  mutable std::vector<double> gram;
   // Per tet, its four nodes as where their coordinates start (3 x node), so
   // a pass addresses a corner's x, v and force without a multiply (3 x
   // node fits: meshes stay far below 2^32 / 3 nodes, kMaxLatticeNodes).
@@ -112,6 +141,7 @@ struct SolidState {
   mutable std::vector<uint8_t> intact;
   // The passes' chunks and their sums (scratch: mutable).
   mutable std::vector<SolidChunk> chunks;
+  std::vector<double> volume;        // cut_solid's scratch: each tet's signed volume, m^3
   mutable std::vector<double> chunk_sums;
   std::vector<uint32_t> spring_tet_offset, spring_tets;  // the tets of each spring (CSR)
   // The tets of each node as 4 x tet + corner, in ascending tet order (CSR),
@@ -146,12 +176,16 @@ void create_solid(tofu_world& w);
 
 // The element forces (elastic + viscous) of every intact tet at the
 // world's positions and velocities, summed per node into solid.force; with
-// `energy` also the elastic energy.
-void compute_solid_forces(tofu_world& w, bool energy);
+// `energy` also the elastic energy. `intact_current`: no edge broke since
+// the last pass made the intact flags (the closing pass of a tick that cut
+// nothing), so they are not remade.
+void compute_solid_forces(tofu_world& w, bool energy, bool intact_current = false);
 
 // The same within a tick's substeps, where the tets' intact flags of the
-// tick's first pass still hold.
-void compute_solid_substep_forces(tofu_world& w);
+// tick's first pass still hold: the first substep's viscosity from the
+// velocities, the later ones' from the change of the tets' Gram matrices
+// since the last substep (`first` false).
+void compute_solid_substep_forces(tofu_world& w, bool first = true);
 
 // The first substep's forces from the closing pass's, remade only at the
 // nodes whose tets a body moved a corner of (w.force_cache.moved()): the
@@ -159,6 +193,11 @@ void compute_solid_substep_forces(tofu_world& w);
 void patch_solid_forces(tofu_world& w);
 // Makes s.node_tet_offset and s.node_tets and the patch's scratch.
 void build_node_tets(SolidState& s, const tofu_mesh& mesh);
+
+// Whether the substeps after a tick's first take their viscosity from the
+// tets' Gram matrices: always, but in a build with TOFU_TEST_HOOKS while
+// TOFU_VISCOSITY_FROM_VELOCITIES is unset (read at every call).
+bool viscosity_from_gram();
 
 // Whether the first substep starts from the closing pass's forces: always,
 // but in a build with TOFU_TEST_HOOKS while TOFU_FRESH_SPRING_FORCES is unset

@@ -76,19 +76,23 @@
   X(exponential.first_spring)           \
   X(exponential.reach)                  \
   X(damping_decay)                      \
+  X(substep_over_mass)                  \
   X(cut_length_squared)
 
 // The solid model's SolidState (sim/solid.h), TOFU_MODEL_SOLID only: none
-// of it is state. Its element forces, intact flags and residual springs
-// derive from the positions, velocities and spring_alive (the tick remakes
-// them when the force cache is not current); the rest is made at creation.
+// of it is state. Its element forces, intact flags, residual springs and
+// the tets' Gram matrices derive from the positions, velocities and
+// spring_alive (the tick remakes them when the force cache is not current,
+// the Gram matrices at every tick's first substep); the rest is made at creation.
 #define TOFU_SOLID_DERIVED(X) \
   X(force)                    \
+  X(gram)                     \
   X(intact)                   \
   X(residual)                 \
   X(is_residual)              \
   X(chunks)                   \
-  X(chunk_sums)
+  X(chunk_sums)               \
+  X(volume)
 #define TOFU_SOLID_CONSTANT(X) \
   X(rest_shape)                \
   X(rest_volume)               \
