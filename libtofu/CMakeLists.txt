@@ -31,6 +31,7 @@ set(TOFU_SIM_SOURCES
   src/sim/tool_convex_hull.cpp
   src/sim/tool_shape.cpp
   src/sim/visible_surface.cpp
+  src/sim/warm_up.cpp
   src/sim/wavefront_pass.cpp
   src/sim/worker_pool.cpp
   src/sim/world_api.cpp)

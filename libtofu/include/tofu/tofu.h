@@ -364,6 +364,11 @@ TOFU_API tofu_status tofu_world_stable_time_step(const tofu_world* world, double
 /* Bytes of heap memory the world holds (not counting its mesh): what a
    scene pays for the parts it uses. */
 TOFU_API size_t tofu_world_memory_bytes(const tofu_world* world);
+/* Read the memory the next tick uses into the caches, changing nothing: a
+   servo loop that sleeps between ticks calls it shortly before its deadline,
+   so the tick starts with warm caches (tofu_runner does it itself;
+   docs/performance.md, "The servo loop's tail"). */
+TOFU_API tofu_status tofu_world_prefetch(const tofu_world* world);
 /* Overwrite positions and/or velocities (either may be NULL); every value
    must be finite. Contacts are released. */
 TOFU_API tofu_status tofu_world_set_state(tofu_world* world, const double* positions,

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "sim/integrators.h"
 #include "sim/visible_surface.h"
+#include "sim/warm_up.h"
 #include "sim/world.h"
 #include "sim/world_def_check.h"
 #include "sim/world_state.h"
@@ -416,6 +417,12 @@ extern "C" size_t tofu_world_memory_bytes(const tofu_world* w) {
   if (w->implicit) bytes += tofu::implicit_solver_bytes(*w->implicit);
   if (w->visible_surface) bytes += w->visible_surface->memory_bytes();
   return bytes;
+}
+
+extern "C" tofu_status tofu_world_prefetch(const tofu_world* w) {
+  if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
+  tofu::warm_working_set(*w);
+  return TOFU_OK;
 }
 
 extern "C" tofu_status tofu_world_set_state(tofu_world* w, const double* positions,
