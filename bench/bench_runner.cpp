@@ -1,6 +1,6 @@
 // tofu_bench_runner: the real-time runner's timing (Google Benchmark).
 //
-//   runner/cube_press/<ms>   the paper's cube press (the simulated device's
+//   runner/cube_press/<ms>/prefetch:<0|1>   the paper's cube press (the simulated device's
 //                            scripted press, 1 mm/s) on the runner's servo
 //                            thread at the world's 1 ms tick, for <ms> of
 //                            wall time per iteration, with a renderer-like
@@ -10,6 +10,12 @@
 //                            loop on this thread (sleep to the next 1 ms
 //                            deadline, set the stick's pose, step one tick),
 //                            each tick timed: its p50/p99/max
+//   servo/cube_press/<ms>/prefetch:1  the same, waking 100 us before each
+//                            deadline to read the world into the caches
+//                            (tofu_world_prefetch), then sleeping to it
+//                            (prefetch:0 is the plain loop above)
+//   servo/busy_loop/<ms>     the machine's own tail: a busy loop as long as
+//                            the hot tick under the same sleep (no memory)
 //
 // Both then run the same world hot (ticks back to back, caches warm):
 // hot_tick_mean_us, and the servo loop's tick as a multiple of it
@@ -82,6 +88,7 @@ const char* kPress =
 
 void BM_RunnerCubePress(benchmark::State& state) {
   const int ms = static_cast<int>(state.range(0));
+  const bool prefetch = state.range(1) != 0;
   const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
   if (!mesh) return state.SkipWithError("mesh build failed");
   tofu_runner_stats sum{};
@@ -95,7 +102,9 @@ void BM_RunnerCubePress(benchmark::State& state) {
       world = tofu::World(mesh, tofu_world_def_paper());
       world.set_tool(tofu::tools::round_stick());
       dev = tofu::Device::open("simulated", kPress);
-      runner = tofu::Runner(world, dev);
+      tofu_runner_def rdef = tofu_runner_def_default();
+      if (!prefetch) rdef.prefetch_lead = 0;
+      runner = tofu::Runner(world, dev, rdef);
     } catch (const tofu::Error& e) {
       state.SkipWithError(e.what());
       break;
@@ -156,16 +165,36 @@ void BM_RunnerCubePress(benchmark::State& state) {
 }
 BENCHMARK(BM_RunnerCubePress)
     ->Name("runner/cube_press")
-    ->Arg(2000)
+    ->ArgNames({"", "prefetch"})
+    ->Args({2000, 1})
+    ->Args({2000, 0})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The p50/p99/max of the ticks and their ratios to the hot-loop mean.
+void servo_counters(benchmark::State& state, const std::vector<double>& ticks_us, double hot) {
+  double mean = 0;
+  for (double t : ticks_us) mean += t;
+  mean /= static_cast<double>(ticks_us.size());
+  const double p99 = percentile(ticks_us, 0.99);
+  state.counters["tick_mean_us"] = mean;
+  state.counters["tick_p50_us"] = percentile(ticks_us, 0.50);
+  state.counters["tick_p99_us"] = p99;
+  state.counters["tick_max_us"] = percentile(ticks_us, 1.0);
+  state.counters["hot_tick_mean_us"] = hot;
+  state.counters["mean x hot"] = mean / hot;
+  state.counters["p99 x hot"] = p99 / hot;
+}
+
 // A plain servo loop on the cube press: this thread sleeps to each 1 ms
 // deadline, then sets the stick's pose and steps one tick (the paper's
-// model, the stick going 3 to 5 mm deep at 1 mm/s); each tick's work is timed.
+// model, the stick going 3 to 5 mm deep at 1 mm/s); each tick's work is
+// timed. With prefetch it wakes 100 us early for tofu_world_prefetch.
 void BM_ServoCubePress(benchmark::State& state) {
   const int ms = static_cast<int>(state.range(0));
+  const bool prefetch = state.range(1) != 0;
+  const auto lead = std::chrono::microseconds(100);
   const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
   if (!mesh) return state.SkipWithError("mesh build failed");
   std::vector<double> ticks_us;
@@ -179,6 +208,10 @@ void BM_ServoCubePress(benchmark::State& state) {
     const auto period = std::chrono::milliseconds(1);
     auto deadline = Clock::now() + period;
     for (int i = 0; i < ms; ++i, deadline += period) {
+      if (prefetch) {
+        std::this_thread::sleep_until(deadline - lead);
+        tofu_world_prefetch(p.world.get());
+      }
       std::this_thread::sleep_until(deadline);
       const auto t0 = Clock::now();
       p.tick();
@@ -188,21 +221,53 @@ void BM_ServoCubePress(benchmark::State& state) {
   }
   const double iterations = static_cast<double>(state.iterations());
   if (iterations == 0 || ticks_us.empty()) return;
-  hot /= iterations;
-  double mean = 0;
-  for (double t : ticks_us) mean += t;
-  mean /= static_cast<double>(ticks_us.size());
-  const double p99 = percentile(ticks_us, 0.99);
-  state.counters["tick_mean_us"] = mean;
-  state.counters["tick_p50_us"] = percentile(ticks_us, 0.50);
-  state.counters["tick_p99_us"] = p99;
-  state.counters["tick_max_us"] = percentile(ticks_us, 1.0);
-  state.counters["hot_tick_mean_us"] = hot;
-  state.counters["mean x hot"] = mean / hot;
-  state.counters["p99 x hot"] = p99 / hot;
+  servo_counters(state, ticks_us, hot / iterations);
 }
 BENCHMARK(BM_ServoCubePress)
     ->Name("servo/cube_press")
+    ->ArgNames({"", "prefetch"})
+    ->Args({2000, 0})
+    ->Args({2000, 1})
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The machine under the same loop: a busy loop of arithmetic (no memory)
+// as long as the cube press's hot tick, after the same 1 ms sleep. Its
+// p99 x hot is what the host's scheduling and wake-ups alone make.
+void BM_ServoBusyLoop(benchmark::State& state) {
+  const int ms = static_cast<int>(state.range(0));
+  const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
+  if (!mesh) return state.SkipWithError("mesh build failed");
+  std::vector<double> ticks_us;
+  double hot = 0;
+  for (auto _ : state) {
+    tofu_bench::Press p;
+    if (!tofu_bench::make_press(mesh, tofu_world_def_paper(), 0.003, 0, 20, &p)) {
+      state.SkipWithError("setup failed");
+      break;
+    }
+    const double length_us = hot_tick_mean_us(p.world.get());
+    hot += length_us;
+    const auto period = std::chrono::milliseconds(1);
+    auto deadline = Clock::now() + period;
+    volatile double sink = 1.0;
+    for (int i = 0; i < ms; ++i, deadline += period) {
+      std::this_thread::sleep_until(deadline);
+      const auto t0 = Clock::now();
+      double x = sink;
+      while (us_between(t0, Clock::now()) < length_us)
+        for (int k = 0; k < 64; ++k) x = x * 1.0000001 + 1e-9;
+      sink = x;
+      ticks_us.push_back(us_between(t0, Clock::now()));
+    }
+  }
+  const double iterations = static_cast<double>(state.iterations());
+  if (iterations == 0 || ticks_us.empty()) return;
+  servo_counters(state, ticks_us, hot / iterations);
+}
+BENCHMARK(BM_ServoBusyLoop)
+    ->Name("servo/busy_loop")
     ->Arg(2000)
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)

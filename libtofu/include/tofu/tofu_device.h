@@ -139,6 +139,11 @@ typedef struct tofu_runner_def {
   double force_scale;     /* multiplies the force sent (default 1)        */
   int start_device;       /* 1 (default): runner start/stop also starts and
                              stops the device if it was not started        */
+  double prefetch_lead;   /* periods: the servo wakes this much of a period
+                             before each deadline to read the world into
+                             the caches (tofu_world_prefetch), then sleeps
+                             to the deadline (default 0.1: 100 us at 1 kHz;
+                             0: no warm-up; in [0, 0.5])                  */
 } tofu_runner_def;
 
 TOFU_API tofu_runner_def tofu_runner_def_default(void);

@@ -85,6 +85,7 @@ struct tofu_runner {
   tofu_device* device = nullptr;
   tofu_runner_def def{};
   int64_t period_ns = 0;
+  int64_t prefetch_lead_ns = 0;
   int64_t stall_limit_ns = 0;  // max(kStallLimitMin, kStallPeriods periods)
   size_t node_count = 0, spring_count = 0;
 
@@ -127,6 +128,7 @@ struct tofu_runner {
   void watchdog();
 
   bool tick(int64_t wake, ServoShared& sh);  // false: abandoned, touch nothing
+  void warm_up();                            // the world and the snapshot slot into the caches
   bool device_call_done(ServoShared& sh);    // the same
   void servo(const std::shared_ptr<ServoShared>& sh);
 };
@@ -228,6 +230,17 @@ bool tofu_runner::tick(int64_t wake, ServoShared& sh) {
   return true;
 }
 
+void tofu_runner::warm_up() {
+  tofu_world_prefetch(world);
+  // The slot the next tick fills (the servo's own until it publishes).
+  const tofu::SnapshotSlot& slot = snapshots.back();
+  uint8_t sum = 0;
+  const auto* x = reinterpret_cast<const uint8_t*>(slot.positions.data());
+  for (size_t b = 0; b < slot.positions.size() * sizeof(double); b += 64) sum = uint8_t(sum + x[b]);
+  for (size_t b = 0; b < slot.spring_alive.size(); b += 64) sum = uint8_t(sum + slot.spring_alive[b]);
+  asm volatile("" : : "r"(sum));  // the loads stay
+}
+
 void tofu_runner::servo(const std::shared_ptr<ServoShared>& sh) {
   if (def.realtime_priority > 0) {
     sched_param p{};
@@ -239,6 +252,12 @@ void tofu_runner::servo(const std::shared_ptr<ServoShared>& sh) {
   int64_t deadline = now_ns();
   int64_t last_wake = 0, last_deadline = 0;
   while (running.load(std::memory_order_acquire)) {
+    if (prefetch_lead_ns > 0) {
+      // Other work on the core evicted the world while the servo slept: read
+      // it back before the deadline, so the tick does not pay the misses.
+      sleep_until_ns(deadline - prefetch_lead_ns);
+      warm_up();
+    }
     sleep_until_ns(deadline);
     const int64_t wake = now_ns();
     if (last_wake != 0) {
@@ -274,6 +293,7 @@ extern "C" tofu_runner_def tofu_runner_def_default(void) {
   d.realtime_priority = 80;
   d.force_scale = 1.0;
   d.start_device = 1;
+  d.prefetch_lead = 0.1;
   return d;
 }
 
@@ -305,6 +325,9 @@ extern "C" tofu_status tofu_runner_create(tofu_world* world, tofu_device* device
                       d.period);
   if (!std::isfinite(d.force_scale))
     return tofu::fail(TOFU_E_INVALID_ARGUMENT, "force_scale must be finite, got %g", d.force_scale);
+  if (!(std::isfinite(d.prefetch_lead) && d.prefetch_lead >= 0.0 && d.prefetch_lead <= 0.5))
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "prefetch_lead must be in [0, 0.5] periods, got %g",
+                      d.prefetch_lead);
   if (d.realtime_priority < 0 || d.realtime_priority > 99)
     return tofu::fail(TOFU_E_INVALID_ARGUMENT, "realtime_priority must be in [0, 99], got %d",
                       d.realtime_priority);
@@ -318,6 +341,7 @@ extern "C" tofu_status tofu_runner_create(tofu_world* world, tofu_device* device
   r->device = device;
   r->def = d;
   r->period_ns = static_cast<int64_t>(std::llround(d.period * 1e9));
+  r->prefetch_lead_ns = static_cast<int64_t>(std::llround(d.prefetch_lead * d.period * 1e9));
   r->stall_limit_ns = std::max(kStallLimitMin, kStallPeriods * r->period_ns);
   r->node_count = tofu_world_node_count(world);
   r->spring_count = mi.spring_count;
