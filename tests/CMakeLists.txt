@@ -34,6 +34,12 @@ if(TOFU_TEST_HOOKS)  # the library's TOFU_FRESH_SPRING_FORCES
 endif()
 gtest_discover_tests(tofu_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# A tick allocates nothing: its own program, whose global operator new
+# counts the library's allocations.
+add_executable(tofu_steady_tick_tests unit/test_steady_tick.cpp)
+target_link_libraries(tofu_steady_tick_tests PRIVATE tofu::cpp GTest::gtest_main tofu_warnings)
+gtest_discover_tests(tofu_steady_tick_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
 # The capacity sweep's own logic, never its timings: at an unreachable rate
 # it goes on two boxes past the first miss and reports that none held; at
 # rate 0 every box holds; the solid model is swept by --model solid.

@@ -412,4 +412,46 @@ TEST_F(Runner, BadDefinitionsAreRefused) {
   EXPECT_EQ(r, nullptr);
 }
 
+TEST_F(Runner, PrefetchLeadOutsideHalfAPeriodIsRefused) {
+  for (double lead : {-0.1, 0.51, double(NAN), double(INFINITY)}) {
+    tofu_runner* r = nullptr;
+    tofu_runner_def d = tofu_runner_def_default();
+    d.prefetch_lead = lead;
+    EXPECT_EQ(tofu_runner_create(world_, dev_, &d, &r), TOFU_E_INVALID_ARGUMENT) << lead;
+    EXPECT_NE(std::string(tofu_last_error()).find("prefetch_lead must be in [0, 0.5] periods"),
+              std::string::npos)
+        << tofu_last_error();
+    EXPECT_EQ(r, nullptr);
+  }
+}
+
+// Waking early to read the world into the caches changes no result: a
+// runner without it and one with half a period of it tick the world alike.
+TEST_F(Runner, EveryPrefetchLeadServesTheWorld) {
+  for (double lead : {0.0, 0.5}) {
+    tofu_runner* r = nullptr;
+    tofu_runner_def d = tofu_runner_def_default();
+    d.prefetch_lead = lead;
+    ASSERT_EQ(tofu_runner_create(world_, dev_, &d, &r), TOFU_OK) << tofu_last_error();
+    tofu_step_report before{};
+    before.struct_size = sizeof before;
+    ASSERT_EQ(tofu_world_get_report(world_, &before), TOFU_OK);
+    ASSERT_EQ(tofu_runner_start(r), TOFU_OK) << tofu_last_error();
+    tofu_runner_stats s{};
+    s.struct_size = sizeof s;
+    EXPECT_TRUE(wait_for([&] {
+      tofu_runner_get_stats(r, &s);
+      return s.ticks >= 20;
+    })) << "no progress with prefetch_lead " << lead;
+    ASSERT_EQ(tofu_runner_stop(r), TOFU_OK);
+    tofu_runner_get_stats(r, &s);
+    tofu_step_report after{};
+    after.struct_size = sizeof after;
+    ASSERT_EQ(tofu_world_get_report(world_, &after), TOFU_OK);
+    EXPECT_EQ(after.tick, before.tick + s.ticks);
+    EXPECT_EQ(s.world_errors, 0u);
+    tofu_runner_destroy(r);
+  }
+}
+
 }  // namespace
