@@ -19,9 +19,9 @@
 //
 // Both then run the same world hot (ticks back to back, caches warm):
 // hot_tick_mean_us, and the servo loop's tick as a multiple of it
-// ("tick x hot" for the runner's mean tick, which also reads and writes the
-// device and publishes a snapshot; "p99 x hot" and "mean x hot" for the
-// servo loop). The gap is what sleeping between ticks costs: cold caches,
+// ("tick x hot" and "p99 x hot" for the runner's tick, which also reads and
+// writes the device and publishes a snapshot, its p99 the worst iteration's;
+// "p99 x hot" and "mean x hot" for the servo loop). The gap is what sleeping between ticks costs: cold caches,
 // a core woken up.
 //
 // Counters: achieved_rate_hz, jitter_p50_us / _p99_us / _max_us (|period -
@@ -35,6 +35,8 @@
 //
 // Run: build/bench/tofu_bench_runner   (bench/run_all.sh runs it too)
 #include <benchmark/benchmark.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <atomic>
@@ -77,6 +79,30 @@ double hot_tick_mean_us(tofu_world* world) {
   return best;
 }
 
+// SCHED_FIFO for this thread while in scope, as the runner's servo thread
+// asks for it (priority 80), so that the neighbours' jobs do not preempt
+// the loop; the old policy back at the end. granted() says if it was.
+class RealtimeScope {
+ public:
+  RealtimeScope() {
+    pthread_getschedparam(pthread_self(), &policy_, &old_);
+    sched_param p{};
+    p.sched_priority = 80;
+    granted_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
+  }
+  ~RealtimeScope() {
+    if (granted_) pthread_setschedparam(pthread_self(), policy_, &old_);
+  }
+  RealtimeScope(const RealtimeScope&) = delete;
+  RealtimeScope& operator=(const RealtimeScope&) = delete;
+  bool granted() const { return granted_; }
+
+ private:
+  int policy_ = SCHED_OTHER;
+  sched_param old_{};
+  bool granted_ = false;
+};
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -92,7 +118,7 @@ void BM_RunnerCubePress(benchmark::State& state) {
   const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
   if (!mesh) return state.SkipWithError("mesh build failed");
   tofu_runner_stats sum{};
-  double p50 = 0, p99 = 0, jmax = 0, tmax = 0, tmean = 0, seconds = 0, hot = 0;
+  double p50 = 0, p99 = 0, jmax = 0, tmax = 0, tmean = 0, tp99 = 0, seconds = 0, hot = 0;
   int snapshots = 0, realtime = 0;
   for (auto _ : state) {
     tofu::World world;
@@ -140,6 +166,7 @@ void BM_RunnerCubePress(benchmark::State& state) {
     p99 = std::max(p99, s.jitter_p99_us);
     jmax = std::max(jmax, s.jitter_max_us);
     tmax = std::max(tmax, s.tick_max_us);
+    tp99 = std::max(tp99, s.tick_p99_us);
     tmean += s.tick_mean_us * static_cast<double>(s.ticks);
     seconds += s.achieved_rate > 0 ? static_cast<double>(s.ticks - 1) / s.achieved_rate : 0;
     snapshots += taken.load();
@@ -156,6 +183,8 @@ void BM_RunnerCubePress(benchmark::State& state) {
   state.counters["tick_max_us"] = tmax;
   state.counters["hot_tick_mean_us"] = hot / iterations;
   state.counters["tick x hot"] = tmean / static_cast<double>(sum.ticks) / (hot / iterations);
+  state.counters["tick_p99_us"] = tp99;
+  state.counters["p99 x hot"] = tp99 / (hot / iterations);
   state.counters["overruns_per_s"] = seconds > 0 ? static_cast<double>(sum.overruns) / seconds : 0;
   state.counters["missed_periods_per_s"] = seconds > 0 ? static_cast<double>(sum.missed_periods) / seconds : 0;
   state.counters["snapshots"] = snapshots / iterations;
@@ -191,6 +220,7 @@ void servo_counters(benchmark::State& state, const std::vector<double>& ticks_us
 // deadline, then sets the stick's pose and steps one tick (the paper's
 // model, the stick going 3 to 5 mm deep at 1 mm/s); each tick's work is
 // timed. With prefetch it wakes 100 us early for tofu_world_prefetch.
+// SCHED_FIFO where permitted, as the runner (the counter `realtime`).
 void BM_ServoCubePress(benchmark::State& state) {
   const int ms = static_cast<int>(state.range(0));
   const bool prefetch = state.range(1) != 0;
@@ -199,6 +229,7 @@ void BM_ServoCubePress(benchmark::State& state) {
   if (!mesh) return state.SkipWithError("mesh build failed");
   std::vector<double> ticks_us;
   double hot = 0;
+  const RealtimeScope realtime;
   for (auto _ : state) {
     tofu_bench::Press p;
     if (!tofu_bench::make_press(mesh, tofu_world_def_paper(), 0.003, 0, 20, &p)) {
@@ -222,6 +253,7 @@ void BM_ServoCubePress(benchmark::State& state) {
   const double iterations = static_cast<double>(state.iterations());
   if (iterations == 0 || ticks_us.empty()) return;
   servo_counters(state, ticks_us, hot / iterations);
+  state.counters["realtime"] = realtime.granted();
 }
 BENCHMARK(BM_ServoCubePress)
     ->Name("servo/cube_press")
@@ -241,6 +273,7 @@ void BM_ServoBusyLoop(benchmark::State& state) {
   if (!mesh) return state.SkipWithError("mesh build failed");
   std::vector<double> ticks_us;
   double hot = 0;
+  const RealtimeScope realtime;
   for (auto _ : state) {
     tofu_bench::Press p;
     if (!tofu_bench::make_press(mesh, tofu_world_def_paper(), 0.003, 0, 20, &p)) {
@@ -265,6 +298,7 @@ void BM_ServoBusyLoop(benchmark::State& state) {
   const double iterations = static_cast<double>(state.iterations());
   if (iterations == 0 || ticks_us.empty()) return;
   servo_counters(state, ticks_us, hot / iterations);
+  state.counters["realtime"] = realtime.granted();
 }
 BENCHMARK(BM_ServoBusyLoop)
     ->Name("servo/busy_loop")

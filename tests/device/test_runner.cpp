@@ -450,6 +450,10 @@ TEST_F(Runner, EveryPrefetchLeadServesTheWorld) {
     ASSERT_EQ(tofu_world_get_report(world_, &after), TOFU_OK);
     EXPECT_EQ(after.tick, before.tick + s.ticks);
     EXPECT_EQ(s.world_errors, 0u);
+    // The work per tick's quantiles: ordered, and within the largest tick's bin.
+    EXPECT_GT(s.tick_p50_us, 0.0);
+    EXPECT_LE(s.tick_p50_us, s.tick_p99_us);
+    EXPECT_LE(s.tick_p99_us, std::floor(s.tick_max_us) + 0.5);
     tofu_runner_destroy(r);
   }
 }

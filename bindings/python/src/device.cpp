@@ -262,6 +262,8 @@ void bind_device(py::module_& m) {
       .def_readonly("jitter_max_us", &tofu_runner_stats::jitter_max_us)
       .def_readonly("tick_mean_us", &tofu_runner_stats::tick_mean_us)
       .def_readonly("tick_max_us", &tofu_runner_stats::tick_max_us)
+      .def_readonly("tick_p50_us", &tofu_runner_stats::tick_p50_us)
+      .def_readonly("tick_p99_us", &tofu_runner_stats::tick_p99_us)
       .def_property_readonly("realtime", [](const tofu_runner_stats& s) { return s.realtime != 0; })
       .def_property_readonly("running", [](const tofu_runner_stats& s) { return s.running != 0; })
       .def("__repr__", [](const tofu_runner_stats& s) {

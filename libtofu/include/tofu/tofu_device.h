@@ -165,6 +165,8 @@ typedef struct tofu_runner_stats {
   int running;
   uint64_t stalls;         /* device calls that had not returned after the
                               stall limit: zero force was sent (watchdog) */
+  double tick_p50_us;      /* the work per tick's median and 99th         */
+  double tick_p99_us;      /* percentile, us (1 us bins, to 5 ms)         */
 } tofu_runner_stats;
 
 /* Counts of the world and device are read here, in the caller's thread. */

@@ -472,6 +472,8 @@ extern "C" tofu_status tofu_runner_get_stats(const tofu_runner* r, tofu_runner_s
     s.tick_mean_us = static_cast<double>(t.work_sum_ns.load(std::memory_order_relaxed)) * 1e-3 /
                      static_cast<double>(s.ticks);
   s.tick_max_us = static_cast<double>(t.work_max_ns.load(std::memory_order_relaxed)) * 1e-3;
+  s.tick_p50_us = t.work_quantile_us(0.50);
+  s.tick_p99_us = t.work_quantile_us(0.99);
   s.realtime = r->realtime.load(std::memory_order_relaxed);
   s.running = r->running.load(std::memory_order_relaxed) ? 1 : 0;
   s.stalls = r->stalls.load(std::memory_order_relaxed);
