@@ -177,18 +177,43 @@ def first_run(runs, prefix):
     return None
 
 
+def run_with(runs, prefix, tag, untagged=False):
+    """The first run whose name starts with prefix and holds tag (as "prefetch:1"); with
+    untagged, else one whose name has no "prefetch:" at all (a bench from before it); or None."""
+    for name in sorted(runs or {}):
+        if name.startswith(prefix) and tag in name:
+            return runs[name]
+    if untagged:
+        for name in sorted(runs or {}):
+            if name.startswith(prefix) and "prefetch:" not in name:
+                return runs[name]
+    return None
+
+
+def servo_run(runner):
+    """The servo loop the goal is judged on: with the prefetch where the bench has it."""
+    return run_with(runner, "servo/cube_press", "prefetch:1", untagged=True)
+
+
 def servo_section(runner):
     """The servo loop's tick against the hot loop's (bench_runner.cpp): markdown lines."""
     rows = []
-    r = first_run(runner, "runner/cube_press")
-    if r and "hot_tick_mean_us" in r:
-        rows.append(["runner (tofu_runner, device + snapshot)", f"{fmt_num(r['tick_mean_us'])} us", "",
-                     f"{fmt_num(r['hot_tick_mean_us'])} us", fmt_ratio(r["tick x hot"]), ""])
-    s = first_run(runner, "servo/cube_press")
-    if s and "hot_tick_mean_us" in s:
-        rows.append(["plain servo loop (sleep to 1 ms, pose, step)", f"{fmt_num(s['tick_mean_us'])} us",
-                     f"{fmt_num(s['tick_p99_us'])} us", f"{fmt_num(s['hot_tick_mean_us'])} us",
-                     fmt_ratio(s["mean x hot"]), fmt_ratio(s["p99 x hot"])])
+    for tag, what in (("prefetch:1", "runner (tofu_runner, device + snapshot)"),
+                      ("prefetch:0", "runner without the prefetch")):
+        r = run_with(runner, "runner/cube_press", tag, untagged=tag == "prefetch:1")
+        if r and "hot_tick_mean_us" in r:
+            rows.append([what, f"{fmt_num(r['tick_mean_us'])} us",
+                         f"{fmt_num(r['tick_p99_us'])} us" if "tick_p99_us" in r else "",
+                         f"{fmt_num(r['hot_tick_mean_us'])} us", fmt_ratio(r["tick x hot"]),
+                         fmt_ratio(r["p99 x hot"]) if "p99 x hot" in r else ""])
+    for prefix, tag, what in (("servo/cube_press", "prefetch:0", "plain servo loop (sleep to 1 ms, pose, step)"),
+                              ("servo/cube_press", "prefetch:1", "servo loop with tofu_world_prefetch 100 us ahead"),
+                              ("servo/busy_loop", "", "the machine: a busy loop of the hot tick's length")):
+        s = run_with(runner, prefix, tag, untagged=tag == "prefetch:0")
+        if s and "hot_tick_mean_us" in s:
+            rows.append([what, f"{fmt_num(s['tick_mean_us'])} us",
+                         f"{fmt_num(s['tick_p99_us'])} us", f"{fmt_num(s['hot_tick_mean_us'])} us",
+                         fmt_ratio(s["mean x hot"]), fmt_ratio(s["p99 x hot"])])
     if not rows:
         return []
     return [
@@ -197,7 +222,10 @@ def servo_section(runner):
         table(["loop", "mean tick", "p99 tick", "hot-loop mean", "mean x hot", "p99 x hot"], rows),
         "",
         "Hot loop: the same world ticked back to back right after (caches warm). The servo loop sleeps "
-        "between ticks, so each tick starts with cold caches on a core that may have been idle.",
+        "between ticks, so each tick starts with cold caches on a core that may have been idle; the "
+        "prefetch reads the world back into them before the deadline. The busy loop is the same sleep "
+        "and a tick's length of arithmetic: the tail the machine makes by itself. The servo loops run "
+        "under SCHED_FIFO where permitted, as the runner does.",
         "",
     ]
 
@@ -370,7 +398,7 @@ def build_report(bench, context, capacity, memory, meta, capacity2=(), runner=No
         if b and "x floor" in b:
             trows.append([f"{label} within {fmt_ratio(TARGETS[key])} of its floor", f"{fmt_ratio(b['x floor'])} (`{name}`)",
                           "met" if b["x floor"] <= TARGETS[key] else "not met"])
-    servo = first_run(runner, "servo/cube_press")
+    servo = servo_run(runner)
     if servo and "p99 x hot" in servo:
         trows.append([f"servo-loop p99 tick within {fmt_ratio(TARGETS['servo_p99_x_hot'])} of the hot-loop mean",
                       f"{fmt_ratio(servo['p99 x hot'])} ({fmt_num(servo['tick_p99_us'])} us against {fmt_num(servo['hot_tick_mean_us'])} us)",

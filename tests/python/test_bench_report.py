@@ -60,3 +60,31 @@ def test_capacity_table_gives_one_and_two_threads_and_the_solid_model():
     assert "| paper model, 1 thread | 0 | 0 | 3 |" in text
     assert "| paper model, 2 threads (wall clock) | 500,000 | 1,100 | 3 |" in text
     assert "| solid model, 1 thread | 8,000 | 2,000 | 1 |" in text
+
+
+RUNNER_PREFETCH = {
+    "runner/cube_press/2000/prefetch:0/iterations:3/real_time": {
+        "tick_mean_us": 60.0, "tick_p99_us": 90.0, "hot_tick_mean_us": 40.0, "tick x hot": 1.5, "p99 x hot": 2.25},
+    "runner/cube_press/2000/prefetch:1/iterations:3/real_time": {
+        "tick_mean_us": 50.0, "tick_p99_us": 70.0, "hot_tick_mean_us": 40.0, "tick x hot": 1.25, "p99 x hot": 1.75},
+    "servo/cube_press/2000/prefetch:0/iterations:3/real_time": {
+        "tick_mean_us": 60.0, "tick_p99_us": 100.0, "hot_tick_mean_us": 40.0, "mean x hot": 1.5, "p99 x hot": 2.5},
+    "servo/cube_press/2000/prefetch:1/iterations:3/real_time": {
+        "tick_mean_us": 44.0, "tick_p99_us": 56.0, "hot_tick_mean_us": 40.0, "mean x hot": 1.1, "p99 x hot": 1.4},
+    "servo/busy_loop/2000/iterations:3/real_time": {
+        "tick_mean_us": 40.0, "tick_p99_us": 48.0, "hot_tick_mean_us": 40.0, "mean x hot": 1.0, "p99 x hot": 1.2},
+}
+
+
+def test_servo_section_gives_each_loop_with_and_without_the_prefetch_and_the_machine():
+    text = "\n".join(report.servo_section(RUNNER_PREFETCH))
+    assert "| runner (tofu_runner, device + snapshot) | 50.0 us | 70.0 us | 40.0 us | 1.25x | 1.75x |" in text
+    assert "| runner without the prefetch | 60.0 us | 90.0 us | 40.0 us | 1.50x | 2.25x |" in text
+    assert "| plain servo loop (sleep to 1 ms, pose, step) | 60.0 us | 100 us | 40.0 us | 1.50x | 2.50x |" in text
+    assert "| servo loop with tofu_world_prefetch 100 us ahead | 44.0 us | 56.0 us | 40.0 us | 1.10x | 1.40x |" in text
+    assert "| the machine: a busy loop of the hot tick's length | 40.0 us | 48.0 us | 40.0 us | 1.00x | 1.20x |" in text
+
+
+def test_the_servo_target_is_judged_on_the_loop_with_the_prefetch():
+    text = report.build_report(BENCH, {}, [], None, {}, runner=RUNNER_PREFETCH)
+    assert "| servo-loop p99 tick within 1.50x of the hot-loop mean | 1.40x (56.0 us against 40.0 us) | met |" in text
