@@ -157,7 +157,10 @@ void BM_RunnerCubePress(benchmark::State& state) {
     reader.join();
     runner = tofu::Runner();  // the runner goes before its device and world
     dev = tofu::Device();
-    hot += hot_tick_mean_us(world.get());  // the same world, where the press left it
+    {
+      const RealtimeScope realtime_hot;  // as the servo thread ran
+      hot += hot_tick_mean_us(world.get());  // the same world, where the press left it
+    }
 
     sum.ticks += s.ticks;
     sum.overruns += s.overruns;
