@@ -244,7 +244,8 @@ void BM_ServoCubePress(benchmark::State& state) {
     for (int i = 0; i < ms; ++i, deadline += period) {
       if (prefetch) {
         std::this_thread::sleep_until(deadline - lead);
-        tofu_world_prefetch(p.world.get());
+        const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+        if (left > 0) tofu_world_prefetch(p.world.get(), left);
       }
       std::this_thread::sleep_until(deadline);
       const auto t0 = Clock::now();

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -120,7 +121,7 @@ TEST(SteadyTick, PrefetchChangesNoBit) {
     const double pos[3] = {0, 0.0305 - 2e-5 * t, 0};
     for (tofu_world* w : {plain.get(), warmed.get()}) {
       if (w == warmed.get()) {
-        ASSERT_EQ(tofu_world_prefetch(w), TOFU_OK);
+        ASSERT_EQ(tofu_world_prefetch(w, INFINITY), TOFU_OK);
       }
       ASSERT_EQ(tofu_world_set_tool_pose(w, pos, nullptr), TOFU_OK);
       ASSERT_EQ(tofu_world_step(w, 1), TOFU_OK) << tofu_last_error();
@@ -131,9 +132,17 @@ TEST(SteadyTick, PrefetchChangesNoBit) {
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
 }
 
-TEST(SteadyTick, PrefetchOfNoWorldIsRefused) {
-  EXPECT_EQ(tofu_world_prefetch(nullptr), TOFU_E_INVALID_ARGUMENT);
+TEST(SteadyTick, PrefetchOfNoWorldOrNoTimeIsRefused) {
+  EXPECT_EQ(tofu_world_prefetch(nullptr, INFINITY), TOFU_E_INVALID_ARGUMENT);
   EXPECT_EQ(std::string(tofu_last_error()), "world is NULL");
+  MeshPtr mesh = build_mesh(tofu_mesh_def_default());
+  WorldPtr w = make_world(mesh.get(), tofu_world_def_paper());
+  for (double t : {0.0, -1e-4, double(NAN)}) {
+    EXPECT_EQ(tofu_world_prefetch(w.get(), t), TOFU_E_INVALID_ARGUMENT) << t;
+    EXPECT_NE(std::string(tofu_last_error()).find("max_seconds must be > 0"), std::string::npos)
+        << tofu_last_error();
+  }
+  EXPECT_EQ(tofu_world_prefetch(w.get(), 1e-9), TOFU_OK);  // out of time at once: reads what it can
 }
 
 }  // namespace

@@ -367,8 +367,11 @@ TOFU_API size_t tofu_world_memory_bytes(const tofu_world* world);
 /* Read the memory the next tick uses into the caches, changing nothing: a
    servo loop that sleeps between ticks calls it shortly before its deadline,
    so the tick starts with warm caches (tofu_runner does it itself;
-   docs/performance.md, "The servo loop's tail"). */
-TOFU_API tofu_status tofu_world_prefetch(const tofu_world* world);
+   docs/performance.md, "The servo loop's tail"). It stops after
+   max_seconds (> 0; INFINITY: all of it), the time left to the deadline,
+   so a world too large to read in that time is read in part and the tick
+   is not delayed. */
+TOFU_API tofu_status tofu_world_prefetch(const tofu_world* world, double max_seconds);
 /* Overwrite positions and/or velocities (either may be NULL); every value
    must be finite. Contacts are released. */
 TOFU_API tofu_status tofu_world_set_state(tofu_world* world, const double* positions,

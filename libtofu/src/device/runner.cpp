@@ -31,6 +31,7 @@
 #include "device/device.h"
 #include "device/snapshot_buffer.h"
 #include "device/timing_stats.h"
+#include "sim/warm_up.h"
 #include "tofu/tofu_device.h"
 
 namespace {
@@ -128,7 +129,7 @@ struct tofu_runner {
   void watchdog();
 
   bool tick(int64_t wake, ServoShared& sh);  // false: abandoned, touch nothing
-  void warm_up();                            // the world and the snapshot slot into the caches
+  void warm_up(int64_t deadline);            // the world and the snapshot slot into the caches
   bool device_call_done(ServoShared& sh);    // the same
   void servo(const std::shared_ptr<ServoShared>& sh);
 };
@@ -230,8 +231,10 @@ bool tofu_runner::tick(int64_t wake, ServoShared& sh) {
   return true;
 }
 
-void tofu_runner::warm_up() {
-  tofu_world_prefetch(world);
+void tofu_runner::warm_up(int64_t deadline) {
+  // Never past the deadline: a world too large for the lead is read in part.
+  const int64_t left = deadline - now_ns();
+  if (left <= 0 || !tofu::warm_working_set(*world, std::chrono::nanoseconds(left))) return;
   // The slot the next tick fills (the servo's own until it publishes).
   const tofu::SnapshotSlot& slot = snapshots.back();
   uint8_t sum = 0;
@@ -256,7 +259,7 @@ void tofu_runner::servo(const std::shared_ptr<ServoShared>& sh) {
       // Other work on the core evicted the world while the servo slept: read
       // it back before the deadline, so the tick does not pay the misses.
       sleep_until_ns(deadline - prefetch_lead_ns);
-      warm_up();
+      warm_up(deadline);
     }
     sleep_until_ns(deadline);
     const int64_t wake = now_ns();

@@ -419,9 +419,15 @@ extern "C" size_t tofu_world_memory_bytes(const tofu_world* w) {
   return bytes;
 }
 
-extern "C" tofu_status tofu_world_prefetch(const tofu_world* w) {
+extern "C" tofu_status tofu_world_prefetch(const tofu_world* w, double max_seconds) {
   if (!w) return tofu::fail(TOFU_E_INVALID_ARGUMENT, "world is NULL");
-  tofu::warm_working_set(*w);
+  if (!(max_seconds > 0.0))
+    return tofu::fail(TOFU_E_INVALID_ARGUMENT, "max_seconds must be > 0 (INFINITY: no limit), got %g",
+                      max_seconds);
+  using std::chrono::nanoseconds;
+  const nanoseconds budget = max_seconds >= 1e9 ? nanoseconds::max()
+                                                : nanoseconds(static_cast<int64_t>(max_seconds * 1e9));
+  tofu::warm_working_set(*w, budget);
   return TOFU_OK;
 }
 
