@@ -1,6 +1,6 @@
 // tofu_bench_runner: the real-time runner's timing (Google Benchmark).
 //
-//   runner/cube_press/<ms>   the paper's cube press (the simulated device's
+//   runner/cube_press/<ms>/prefetch:<0|1>   the paper's cube press (the simulated device's
 //                            scripted press, 1 mm/s) on the runner's servo
 //                            thread at the world's 1 ms tick, for <ms> of
 //                            wall time per iteration, with a renderer-like
@@ -10,12 +10,18 @@
 //                            loop on this thread (sleep to the next 1 ms
 //                            deadline, set the stick's pose, step one tick),
 //                            each tick timed: its p50/p99/max
+//   servo/cube_press/<ms>/prefetch:1  the same, waking 100 us before each
+//                            deadline to read the world into the caches
+//                            (tofu_world_prefetch), then sleeping to it
+//                            (prefetch:0 is the plain loop above)
+//   servo/busy_loop/<ms>     the machine's own tail: a busy loop as long as
+//                            the hot tick under the same sleep (no memory)
 //
 // Both then run the same world hot (ticks back to back, caches warm):
 // hot_tick_mean_us, and the servo loop's tick as a multiple of it
-// ("tick x hot" for the runner's mean tick, which also reads and writes the
-// device and publishes a snapshot; "p99 x hot" and "mean x hot" for the
-// servo loop). The gap is what sleeping between ticks costs: cold caches,
+// ("tick x hot" and "p99 x hot" for the runner's tick, which also reads and
+// writes the device and publishes a snapshot, its p99 the worst iteration's;
+// "p99 x hot" and "mean x hot" for the servo loop). The gap is what sleeping between ticks costs: cold caches,
 // a core woken up.
 //
 // Counters: achieved_rate_hz, jitter_p50_us / _p99_us / _max_us (|period -
@@ -29,6 +35,8 @@
 //
 // Run: build/bench/tofu_bench_runner   (bench/run_all.sh runs it too)
 #include <benchmark/benchmark.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <atomic>
@@ -71,6 +79,30 @@ double hot_tick_mean_us(tofu_world* world) {
   return best;
 }
 
+// SCHED_FIFO for this thread while in scope, as the runner's servo thread
+// asks for it (priority 80), so that the neighbours' jobs do not preempt
+// the loop; the old policy back at the end. granted() says if it was.
+class RealtimeScope {
+ public:
+  RealtimeScope() {
+    pthread_getschedparam(pthread_self(), &policy_, &old_);
+    sched_param p{};
+    p.sched_priority = 80;
+    granted_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
+  }
+  ~RealtimeScope() {
+    if (granted_) pthread_setschedparam(pthread_self(), policy_, &old_);
+  }
+  RealtimeScope(const RealtimeScope&) = delete;
+  RealtimeScope& operator=(const RealtimeScope&) = delete;
+  bool granted() const { return granted_; }
+
+ private:
+  int policy_ = SCHED_OTHER;
+  sched_param old_{};
+  bool granted_ = false;
+};
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -82,10 +114,11 @@ const char* kPress =
 
 void BM_RunnerCubePress(benchmark::State& state) {
   const int ms = static_cast<int>(state.range(0));
+  const bool prefetch = state.range(1) != 0;
   const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
   if (!mesh) return state.SkipWithError("mesh build failed");
   tofu_runner_stats sum{};
-  double p50 = 0, p99 = 0, jmax = 0, tmax = 0, tmean = 0, seconds = 0, hot = 0;
+  double p50 = 0, p99 = 0, jmax = 0, tmax = 0, tmean = 0, tp99 = 0, seconds = 0, hot = 0;
   int snapshots = 0, realtime = 0;
   for (auto _ : state) {
     tofu::World world;
@@ -95,7 +128,9 @@ void BM_RunnerCubePress(benchmark::State& state) {
       world = tofu::World(mesh, tofu_world_def_paper());
       world.set_tool(tofu::tools::round_stick());
       dev = tofu::Device::open("simulated", kPress);
-      runner = tofu::Runner(world, dev);
+      tofu_runner_def rdef = tofu_runner_def_default();
+      if (!prefetch) rdef.prefetch_lead = 0;
+      runner = tofu::Runner(world, dev, rdef);
     } catch (const tofu::Error& e) {
       state.SkipWithError(e.what());
       break;
@@ -122,7 +157,10 @@ void BM_RunnerCubePress(benchmark::State& state) {
     reader.join();
     runner = tofu::Runner();  // the runner goes before its device and world
     dev = tofu::Device();
-    hot += hot_tick_mean_us(world.get());  // the same world, where the press left it
+    {
+      const RealtimeScope realtime_hot;  // as the servo thread ran
+      hot += hot_tick_mean_us(world.get());  // the same world, where the press left it
+    }
 
     sum.ticks += s.ticks;
     sum.overruns += s.overruns;
@@ -131,6 +169,7 @@ void BM_RunnerCubePress(benchmark::State& state) {
     p99 = std::max(p99, s.jitter_p99_us);
     jmax = std::max(jmax, s.jitter_max_us);
     tmax = std::max(tmax, s.tick_max_us);
+    tp99 = std::max(tp99, s.tick_p99_us);
     tmean += s.tick_mean_us * static_cast<double>(s.ticks);
     seconds += s.achieved_rate > 0 ? static_cast<double>(s.ticks - 1) / s.achieved_rate : 0;
     snapshots += taken.load();
@@ -147,6 +186,8 @@ void BM_RunnerCubePress(benchmark::State& state) {
   state.counters["tick_max_us"] = tmax;
   state.counters["hot_tick_mean_us"] = hot / iterations;
   state.counters["tick x hot"] = tmean / static_cast<double>(sum.ticks) / (hot / iterations);
+  state.counters["tick_p99_us"] = tp99;
+  state.counters["p99 x hot"] = tp99 / (hot / iterations);
   state.counters["overruns_per_s"] = seconds > 0 ? static_cast<double>(sum.overruns) / seconds : 0;
   state.counters["missed_periods_per_s"] = seconds > 0 ? static_cast<double>(sum.missed_periods) / seconds : 0;
   state.counters["snapshots"] = snapshots / iterations;
@@ -156,39 +197,15 @@ void BM_RunnerCubePress(benchmark::State& state) {
 }
 BENCHMARK(BM_RunnerCubePress)
     ->Name("runner/cube_press")
-    ->Arg(2000)
+    ->ArgNames({"", "prefetch"})
+    ->Args({2000, 1})
+    ->Args({2000, 0})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// A plain servo loop on the cube press: this thread sleeps to each 1 ms
-// deadline, then sets the stick's pose and steps one tick (the paper's
-// model, the stick going 3 to 5 mm deep at 1 mm/s); each tick's work is timed.
-void BM_ServoCubePress(benchmark::State& state) {
-  const int ms = static_cast<int>(state.range(0));
-  const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
-  if (!mesh) return state.SkipWithError("mesh build failed");
-  std::vector<double> ticks_us;
-  double hot = 0;
-  for (auto _ : state) {
-    tofu_bench::Press p;
-    if (!tofu_bench::make_press(mesh, tofu_world_def_paper(), 0.003, 0, 20, &p)) {
-      state.SkipWithError("setup failed");
-      break;
-    }
-    const auto period = std::chrono::milliseconds(1);
-    auto deadline = Clock::now() + period;
-    for (int i = 0; i < ms; ++i, deadline += period) {
-      std::this_thread::sleep_until(deadline);
-      const auto t0 = Clock::now();
-      p.tick();
-      ticks_us.push_back(us_between(t0, Clock::now()));
-    }
-    hot += hot_tick_mean_us(p.world.get());
-  }
-  const double iterations = static_cast<double>(state.iterations());
-  if (iterations == 0 || ticks_us.empty()) return;
-  hot /= iterations;
+// The p50/p99/max of the ticks and their ratios to the hot-loop mean.
+void servo_counters(benchmark::State& state, const std::vector<double>& ticks_us, double hot) {
   double mean = 0;
   for (double t : ticks_us) mean += t;
   mean /= static_cast<double>(ticks_us.size());
@@ -201,8 +218,94 @@ void BM_ServoCubePress(benchmark::State& state) {
   state.counters["mean x hot"] = mean / hot;
   state.counters["p99 x hot"] = p99 / hot;
 }
+
+// A plain servo loop on the cube press: this thread sleeps to each 1 ms
+// deadline, then sets the stick's pose and steps one tick (the paper's
+// model, the stick going 3 to 5 mm deep at 1 mm/s); each tick's work is
+// timed. With prefetch it wakes 100 us early for tofu_world_prefetch.
+// SCHED_FIFO where permitted, as the runner (the counter `realtime`).
+void BM_ServoCubePress(benchmark::State& state) {
+  const int ms = static_cast<int>(state.range(0));
+  const bool prefetch = state.range(1) != 0;
+  const auto lead = std::chrono::microseconds(100);
+  const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
+  if (!mesh) return state.SkipWithError("mesh build failed");
+  std::vector<double> ticks_us;
+  double hot = 0;
+  const RealtimeScope realtime;
+  for (auto _ : state) {
+    tofu_bench::Press p;
+    if (!tofu_bench::make_press(mesh, tofu_world_def_paper(), 0.003, 0, 20, &p)) {
+      state.SkipWithError("setup failed");
+      break;
+    }
+    const auto period = std::chrono::milliseconds(1);
+    auto deadline = Clock::now() + period;
+    for (int i = 0; i < ms; ++i, deadline += period) {
+      if (prefetch) {
+        std::this_thread::sleep_until(deadline - lead);
+        const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+        if (left > 0) tofu_world_prefetch(p.world.get(), left);
+      }
+      std::this_thread::sleep_until(deadline);
+      const auto t0 = Clock::now();
+      p.tick();
+      ticks_us.push_back(us_between(t0, Clock::now()));
+    }
+    hot += hot_tick_mean_us(p.world.get());
+  }
+  const double iterations = static_cast<double>(state.iterations());
+  if (iterations == 0 || ticks_us.empty()) return;
+  servo_counters(state, ticks_us, hot / iterations);
+  state.counters["realtime"] = realtime.granted();
+}
 BENCHMARK(BM_ServoCubePress)
     ->Name("servo/cube_press")
+    ->ArgNames({"", "prefetch"})
+    ->Args({2000, 0})
+    ->Args({2000, 1})
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The machine under the same loop: a busy loop of arithmetic (no memory)
+// as long as the cube press's hot tick, after the same 1 ms sleep. Its
+// p99 x hot is what the host's scheduling and wake-ups alone make.
+void BM_ServoBusyLoop(benchmark::State& state) {
+  const int ms = static_cast<int>(state.range(0));
+  const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
+  if (!mesh) return state.SkipWithError("mesh build failed");
+  std::vector<double> ticks_us;
+  double hot = 0;
+  const RealtimeScope realtime;
+  for (auto _ : state) {
+    tofu_bench::Press p;
+    if (!tofu_bench::make_press(mesh, tofu_world_def_paper(), 0.003, 0, 20, &p)) {
+      state.SkipWithError("setup failed");
+      break;
+    }
+    const double length_us = hot_tick_mean_us(p.world.get());
+    hot += length_us;
+    const auto period = std::chrono::milliseconds(1);
+    auto deadline = Clock::now() + period;
+    volatile double sink = 1.0;
+    for (int i = 0; i < ms; ++i, deadline += period) {
+      std::this_thread::sleep_until(deadline);
+      const auto t0 = Clock::now();
+      double x = sink;
+      while (us_between(t0, Clock::now()) < length_us)
+        for (int k = 0; k < 64; ++k) x = x * 1.0000001 + 1e-9;
+      sink = x;
+      ticks_us.push_back(us_between(t0, Clock::now()));
+    }
+  }
+  const double iterations = static_cast<double>(state.iterations());
+  if (iterations == 0 || ticks_us.empty()) return;
+  servo_counters(state, ticks_us, hot / iterations);
+  state.counters["realtime"] = realtime.granted();
+}
+BENCHMARK(BM_ServoBusyLoop)
+    ->Name("servo/busy_loop")
     ->Arg(2000)
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)

@@ -139,6 +139,11 @@ typedef struct tofu_runner_def {
   double force_scale;     /* multiplies the force sent (default 1)        */
   int start_device;       /* 1 (default): runner start/stop also starts and
                              stops the device if it was not started        */
+  double prefetch_lead;   /* periods: the servo wakes this much of a period
+                             before each deadline to read the world into
+                             the caches (tofu_world_prefetch), then sleeps
+                             to the deadline (default 0.1: 100 us at 1 kHz;
+                             0: no warm-up; in [0, 0.5])                  */
 } tofu_runner_def;
 
 TOFU_API tofu_runner_def tofu_runner_def_default(void);
@@ -160,6 +165,8 @@ typedef struct tofu_runner_stats {
   int running;
   uint64_t stalls;         /* device calls that had not returned after the
                               stall limit: zero force was sent (watchdog) */
+  double tick_p50_us;      /* the work per tick's median and 99th         */
+  double tick_p99_us;      /* percentile, us (1 us bins, to 5 ms)         */
 } tofu_runner_stats;
 
 /* Counts of the world and device are read here, in the caller's thread. */
