@@ -29,6 +29,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -316,6 +317,10 @@ class World {
   size_t node_count() const { return tofu_world_node_count(h()); }
   size_t spring_count() const { return spring_count_; }
   size_t memory_bytes() const { return tofu_world_memory_bytes(h()); }
+  // Reads the memory the next tick uses into the caches, changing nothing, for at
+  // most max_seconds (tofu_world_prefetch): a servo loop calls it just before
+  // its deadline.
+  void prefetch(double max_seconds = HUGE_VAL) const { check(tofu_world_prefetch(h(), max_seconds)); }
   // Live views: 3 per node (positions, velocities), 1 per node, 1 per spring.
   Span<double> positions() const { return {tofu_world_positions(h()), 3 * node_count()}; }
   Span<double> velocities() const { return {tofu_world_velocities(h()), 3 * node_count()}; }

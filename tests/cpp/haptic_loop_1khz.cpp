@@ -33,6 +33,10 @@ void add_ns(timespec& t, long ns) {
     t.tv_nsec -= 1000000000L;
     ++t.tv_sec;
   }
+  while (t.tv_nsec < 0) {
+    t.tv_nsec += 1000000000L;
+    --t.tv_sec;
+  }
 }
 
 int fail(const char* what) {
@@ -88,6 +92,12 @@ int main(int argc, char** argv) {
       timespec t;
       clock_gettime(CLOCK_MONOTONIC, &t);
       if (t.tv_sec > deadline.tv_sec || (t.tv_sec == deadline.tv_sec && t.tv_nsec > deadline.tv_nsec)) ++late;
+      // Wake 100 us early and read the world back into the caches, so the
+      // tick does not start cold (docs/cpp.md); then sleep to the deadline.
+      timespec early = deadline;
+      add_ns(early, -100000);
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &early, nullptr);
+      world.prefetch(90e-6);
       clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
     }
     const double elapsed = now() - t0;

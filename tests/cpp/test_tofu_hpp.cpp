@@ -142,6 +142,25 @@ TEST(TofuHpp, AWorldAdoptsACHandleAndKnowsItsSprings) {
   EXPECT_EQ(moved.get(), raw);
 }
 
+TEST(TofuHpp, PrefetchChangesNoBitAndRefusesNoTime) {
+  tofu::Mesh mesh = pair_mesh();
+  const tofu_world_def d = bare();
+  tofu::World plain(mesh, d), warmed(mesh, d);
+  for (int t = 0; t < 5; ++t) {
+    warmed.prefetch();
+    warmed.prefetch(1e-4);
+    plain.step();
+    warmed.step();
+  }
+  for (size_t i = 0; i < plain.positions().size(); ++i) EXPECT_EQ(plain.positions()[i], warmed.positions()[i]);
+  try {
+    warmed.prefetch(0.0);
+    FAIL() << "a prefetch with no time was accepted";
+  } catch (const tofu::Error& e) {
+    EXPECT_EQ(e.status(), TOFU_E_INVALID_ARGUMENT);
+  }
+}
+
 TEST(TofuHpp, SceneBuildsItsWorldAndRunsIt) {
   if (tofu_scene_parse("{}", nullptr, nullptr) == TOFU_E_UNSUPPORTED) GTEST_SKIP() << "scenes not built";
   const tofu::Scene scene = tofu::Scene::parse(R"({"object": {"spacing": 0.006}, "duration": 0.005})");

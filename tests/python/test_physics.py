@@ -133,3 +133,20 @@ def test_the_guard_is_its_own_setting_not_the_energy_feature():
     with np.errstate(all="ignore"):
         unguarded.step(2000 - refused)  # through the refused tick and on, never raising
     assert unguarded.report.tick == 2000
+
+
+def test_prefetch_changes_nothing_and_refuses_no_time():
+    # A servo loop warms the caches before its deadline: the next tick gives the
+    # same bits as without it; a time limit that is not positive is refused.
+    mesh = libtofu.Mesh.box(size=(0.012, 0.012, 0.012), spacing=0.004)
+    plain, warmed = libtofu.World(mesh), libtofu.World(mesh)
+    for _ in range(5):
+        warmed.prefetch()
+        warmed.prefetch(max_seconds=1e-4)
+        plain.step()
+        warmed.step()
+    assert np.array_equal(plain.positions, warmed.positions)
+    assert np.array_equal(plain.velocities, warmed.velocities)
+    for bad in (0.0, -1.0, math.nan):
+        with pytest.raises(libtofu.InvalidArgument):
+            warmed.prefetch(max_seconds=bad)

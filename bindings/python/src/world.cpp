@@ -593,6 +593,12 @@ void bind_world(py::module_& m) {
           "Largest tau (s) at which the world's integrator stays stable with its current\n"
           "springs (inf for implicit Euler and XPBD).")
       .def(
+          "prefetch", [](World& w, double max_seconds) { check(tofu_world_prefetch(w.use(), max_seconds)); },
+          py::arg("max_seconds") = HUGE_VAL,
+          "Read the memory the next tick uses into the caches, changing nothing, for at most\n"
+          "max_seconds (> 0): a servo loop that sleeps between ticks calls it just before its\n"
+          "deadline, so the tick starts with warm caches (tofu_world_prefetch).")
+      .def(
           "fragment_count",
           [](World& w) {
             size_t n = 0;

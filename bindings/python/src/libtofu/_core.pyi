@@ -422,6 +422,8 @@ class World:
     def integrator(self) -> Integrator: ...
     def stable_time_step(self) -> float:
         """Largest stable tau (s) for the integrator and current springs (inf if unconditionally stable)."""
+    def prefetch(self, max_seconds: float = ...) -> None:
+        """Read the memory the next tick uses into the caches (at most max_seconds > 0), changing nothing."""
     def fragment_count(self) -> int:
         """Connected groups of nodes over alive springs."""
     def fragment_sizes(self) -> List[int]:
