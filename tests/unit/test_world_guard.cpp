@@ -93,6 +93,29 @@ TEST(TickGuard, EnergyBlowUpIsRefusedAndRolledBack) {
   expect_same(state_of(w.get(), mesh.get()), before);
 }
 
+// The blow-up above on a world whose positions and velocities are past the
+// size from which the guard's snapshot copies them by non-temporal stores
+// (512 KiB, 21,846 nodes: sim/snapshot_copy.h): the refused tick is put
+// back exactly there too.
+TEST(TickGuard, BigWorldIsRolledBackExactly) {
+  tofu_mesh_def d = tofu_mesh_def_default();
+  d.size[0] = d.size[1] = d.size[2] = 0.04;
+  d.spacing = 0.0015;
+  MeshPtr mesh = build_mesh(d);
+  const tofu_world_def def = blow_up_def(mesh.get());
+  WorldPtr w = make_world(mesh.get(), def);
+  ASSERT_GT(3 * sizeof(double) * tofu_world_node_count(w.get()), size_t(512) * 1024);
+  std::vector<double> kick = small_kick(w.get());
+  for (double& k : kick) k *= 100;  // refused sooner
+  ASSERT_EQ(tofu_world_set_state(w.get(), nullptr, kick.data()), TOFU_OK);
+  State before;
+  ASSERT_EQ(run_until_refused(w.get(), mesh.get(), &before, 2000), TOFU_E_UNSTABLE);
+  EXPECT_GT(before.report.tick, 0u);  // at least one accepted tick's snapshot was written over
+  expect_same(state_of(w.get(), mesh.get()), before);
+  EXPECT_EQ(tofu_world_step(w.get(), 1), TOFU_E_UNSTABLE);
+  expect_same(state_of(w.get(), mesh.get()), before);
+}
+
 // The blow-up above, with TOFU_FEATURE_ENERGY off (the report holds no
 // energies): the guard's own setting keeps its energy test on, so the same
 // tick is refused by the same test and rolled back exactly; the report's

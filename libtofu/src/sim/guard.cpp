@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "sim/integrators.h"
+#include "sim/snapshot_copy.h"
 #include "sim/world_state.h"
 
 namespace tofu {
@@ -154,7 +155,7 @@ void guard_restart(tofu_world& w) {
 void guard_begin(tofu_world& w) {
   if (w.def.guard) {
     WorldState& s = *w.guard.before;
-#define TOFU_SAVE_kTick(id, member) s.id = w.member;  // same sizes every tick: no allocation after the first
+#define TOFU_SAVE_kTick(id, member) save_snapshot(s.id, w.member);  // same sizes every tick: no allocation after the first
 #define TOFU_SAVE_kAfter(id, member)
 #define TOFU_SAVE(id, path, member, width, since, tick, set) TOFU_SAVE_##tick(id, member)
     TOFU_WORLD_STATE(TOFU_SAVE)
