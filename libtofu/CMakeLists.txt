@@ -12,6 +12,7 @@ set(TOFU_MESH_SOURCES
 set(TOFU_SIM_SOURCES
   src/sim/contact.cpp
   src/sim/energy.cpp
+  src/sim/energy_avx2.cpp
   src/sim/guard.cpp
   src/sim/integrate_exponential.cpp
   src/sim/integrate_exponential_avx2.cpp
@@ -93,7 +94,7 @@ target_compile_definitions(tofu PRIVATE EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 # their own, the only ones built with -mavx2 (-mavx512f); the library calls them when the CPU has
 # AVX2 (AVX-512F) (sim/simd.h).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set_source_files_properties(src/sim/spring_pass_avx2.cpp src/sim/integrate_exponential_avx2.cpp
+  set_source_files_properties(src/sim/spring_pass_avx2.cpp src/sim/integrate_exponential_avx2.cpp src/sim/energy_avx2.cpp
                               PROPERTIES COMPILE_OPTIONS "-mavx2")
   # The solid's law fuses its multiply-adds (sim/solid_law.h): AVX2 with FMA.
   set_source_files_properties(src/sim/solid_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")

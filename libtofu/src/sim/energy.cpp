@@ -3,6 +3,8 @@
 // k (l - l0)^2/2 over live springs + gravity -m g.x (zero at the origin).
 #include <cmath>
 
+#include "sim/node_energy.h"
+#include "sim/simd.h"
 #include "sim/spring_law.h"
 #include "sim/world.h"
 
@@ -12,18 +14,18 @@ void update_energy(tofu_world& w, double elastic) {
   const tofu_mesh& mesh = *w.mesh;
   const size_t n = w.masses.size(), s = mesh.spring_count();
   const double* x = w.positions.data();
-  const double* v = w.velocities.data();
-  const double* g = w.def.gravity;
   // Four interleaved partial sums (node i into sum i % 4), added in a fixed
-  // order: the same bits every run, without one long chain of dependent adds.
-  double kinetic_lanes[4] = {0, 0, 0, 0}, potential_lanes[4] = {0, 0, 0, 0};
-  for (size_t i = 0; i < n; ++i) {
-    const double m = w.masses[i];
-    const double* vi = v + 3 * i;
-    const double* xi = x + 3 * i;
-    kinetic_lanes[i & 3] += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
-    potential_lanes[i & 3] -= m * (g[0] * xi[0] + g[1] * xi[1] + g[2] * xi[2]);
-  }
+  // order: the same bits every run and in every vector width, without one
+  // long chain of dependent adds.
+  NodeEnergies nodes{x, w.velocities.data(), w.masses.data(), {w.def.gravity[0], w.def.gravity[1], w.def.gravity[2]}};
+#if defined(TOFU_HAVE_AVX2_KERNEL)
+  const size_t done = use_avx2() ? node_energies_avx2(nodes, 0, n) : 0;
+#else
+  const size_t done = 0;
+#endif
+  node_energies<double>(nodes, done, n);
+  const double* kinetic_lanes = nodes.kinetic;
+  const double* potential_lanes = nodes.potential;
   const double kinetic = (kinetic_lanes[0] + kinetic_lanes[1]) + (kinetic_lanes[2] + kinetic_lanes[3]);
   double potential = (potential_lanes[0] + potential_lanes[1]) + (potential_lanes[2] + potential_lanes[3]);
   if (elastic < 0 && w.solid) {  // the solid's elastic energy comes from its element pass
