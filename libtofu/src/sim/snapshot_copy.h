@@ -21,8 +21,9 @@
 namespace tofu {
 
 // From this size an array is streamed: a world's positions from about
-// 21,800 nodes (about 150k springs). Measured: the 100k box (15k nodes)
-// streamed was 3 % slower, the boxes from 40k nodes up 7-10 % faster.
+// 21,846 nodes (about 150k springs). Measured: the 100k box (15k nodes)
+// streamed was 3 % slower; a 10 cm box (about 40k nodes) 7-17 % faster and
+// the 1M box about 4 %.
 constexpr size_t kStreamSnapshotBytes = size_t(1) << 19;
 
 // bytes from `from` to `to` by non-temporal stores, fenced, so that a later
