@@ -21,37 +21,12 @@ inline bool intact(const tofu_mesh& mesh, const uint8_t* alive, size_t t) {
   return tet_intact(mesh.tet_springs.data(), alive, t);
 }
 
-// Tet t's corner forces by the law in float (p.single): its edges formed in
-// double and rounded, the law's instance over float, the forces widened back.
-// The vector loops' lanes give the same bits (solid_pass_single_as).
-void solid_tet_forces_single(const SolidPass& p, size_t t, double f[4][3]) {
-  const TetLaw<float> law{narrow(p.mu), narrow(p.lambda), narrow(p.eta), narrow(p.eta_over_h)};
-  const uint32_t* n = p.corners + 4 * t;
-  float d[3][3], v[4][3] = {}, R[kRestEntries], gram[kGramEntries], g[4][3];
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 3; ++i) d[k][i] = narrow(p.x[n[k + 1] + i] - p.x[n[0] + i]);
-  for (int k = 0; k < kRestEntries; ++k) R[k] = p.rest_single[rest_index(t, k, kSingleEntries)];
-  const float V = p.rest_single[rest_index(t, kRestEntries, kSingleEntries)];
-  const bool gram_kept = p.viscous == Viscous::kFromGram;
-  if (gram_kept)
-    for (int k = 0; k < kGramEntries; ++k) gram[k] = p.gram[rest_index(t, k, kGramEntries)];
-  tet_law_of_edges(d, v, R, V, law, true, false, p.viscous, gram_kept, gram, g);
-  if (gram_kept)
-    for (int k = 0; k < kGramEntries; ++k) p.gram[rest_index(t, k, kGramEntries)] = gram[k];
-  for (int c = 0; c < 4; ++c)
-    for (int i = 0; i < 3; ++i) f[c][i] = widen(g[c][i]);
-}
-
 // Tets [first, last) one at a time, in order.
 void solid_pass_scalar(SolidPass& p, size_t first, size_t last) {
   for (size_t t = first; t < last; ++t) {
     if (!p.intact[t]) continue;
     double f[4][3];
-    if (p.single) {
-      solid_tet_forces_single(p, t, f);
-    } else {
-      p.energy += solid_tet_forces(p, t, f);
-    }
+    p.energy += solid_tet_forces(p, t, f);
     const uint32_t* n = p.corners + 4 * t;
     for (int c = 0; c < 4; ++c)
       for (int i = 0; i < 3; ++i) p.out[n[c] + i] += f[c][i];
@@ -116,9 +91,8 @@ void sum_chunks(void* context, unsigned part, unsigned parts) {
 // With `keep_gram` (a pass at the world's positions) the tets' Gram matrices
 // go to s.gram; with `from_gram` the viscosity comes from their change since
 // the last such pass instead of from v.
-// With `single` (a tick's later substeps) the law runs in float.
 double accumulate(const tofu_world& w, const double* x, const double* v, bool elastic, bool energy, double* out,
-                  bool intact_current = false, bool keep_gram = false, bool from_gram = false, bool single = false) {
+                  bool intact_current = false, bool keep_gram = false, bool from_gram = false) {
   const tofu_mesh& mesh = *w.mesh;
   const SolidState& s = *w.solid;
   if (!intact_current)
@@ -129,7 +103,6 @@ double accumulate(const tofu_world& w, const double* x, const double* v, bool el
                  !viscous ? Viscous::kOff : from_gram ? Viscous::kFromGram : Viscous::kFromVelocities};
   if (viscous && (keep_gram || from_gram)) base.gram = s.gram.data();  // no viscosity: no use for them
   if (from_gram) base.eta_over_h = s.law.eta / w.substep;
-  if (single) base.single = true, base.rest_single = s.rest_single.data();
   double total = 0;
   if (s.chunks.size() == 1) {
     std::fill(out, out + 3 * mesh.node_count(), 0.0);
@@ -214,10 +187,12 @@ double solid_tet_forces(const SolidPass& p, size_t t, double f[4][3]) {
       v[c][i] = from_velocities ? p.v[n[c] + i] : 0.0;
     }
   for (int k = 0; k < kRestEntries; ++k) R[k] = p.rest_shape[rest_index(t, k, kRestEntries)];
+  if (p.viscous == Viscous::kFromGram)
+    for (int k = 0; k < kGramEntries; ++k) gram[k] = p.gram[rest_index(t, k, kGramEntries)];
   const double energy =
       tet_law(x, v, R, p.rest_volume[t], law, p.elastic, p.energy_wanted, p.viscous, p.gram != nullptr, gram, f);
   if (p.gram)
-    for (int k = 0; k < kGramEntries; ++k) p.gram[rest_index(t, k, kGramEntries)] = narrow(gram[k]);
+    for (int k = 0; k < kGramEntries; ++k) p.gram[rest_index(t, k, kGramEntries)] = gram[k];
   return energy;
 }
 
@@ -254,8 +229,8 @@ SolidLaw solid_law(const tofu_material& m) {
 
 size_t SolidState::memory_bytes() const {
   return sizeof(SolidState) +
-         (rest_shape.capacity() + rest_volume.capacity() + volume.capacity() + force.capacity() + stretch_limit2.capacity() +
-          crush_limit2.capacity()) * sizeof(double) + (rest_single.capacity() + gram.capacity()) * sizeof(float) +
+         (rest_shape.capacity() + rest_volume.capacity() + gram.capacity() + volume.capacity() + force.capacity() + stretch_limit2.capacity() +
+          crush_limit2.capacity()) * sizeof(double) +
          (corners.capacity() + spring_tet_offset.capacity() + spring_tets.capacity() + residual.capacity() +
           node_tet_offset.capacity() + node_tets.capacity() + patch_slot.capacity() + patch_tets.capacity() +
           patch_nodes.capacity()) * sizeof(uint32_t) +
@@ -269,8 +244,7 @@ void create_solid(tofu_world& w) {
   s->law = solid_law(w.def.material);
   const size_t tets = mesh.tet_count();
   s->rest_shape.assign(8 * kRestEntries * ((tets + 7) / 8), 0.0);
-  s->rest_single.assign(8 * kSingleEntries * ((tets + 7) / 8), 0.0f);
-  s->gram.assign(8 * kGramEntries * ((tets + 7) / 8), 0.0f);
+  s->gram.assign(8 * kGramEntries * ((tets + 7) / 8), 0.0);
   s->rest_volume.resize(tets);
   s->volume.resize(tets);
   s->corners.resize(4 * tets);
@@ -286,8 +260,6 @@ void create_solid(tofu_world& w) {
     const double entries[kRestEntries] = {m(0, 0), m(0, 1), m(0, 2), m(1, 1), m(1, 2), m(2, 2), 1.0 / dm.determinant()};
     for (int k = 0; k < kRestEntries; ++k) s->rest_shape[rest_index(t, k, kRestEntries)] = entries[k];
     s->rest_volume[t] = dm.determinant() / 6.0;
-    for (int k = 0; k < kRestEntries; ++k) s->rest_single[rest_index(t, k, kSingleEntries)] = narrow(entries[k]);
-    s->rest_single[rest_index(t, kRestEntries, kSingleEntries)] = narrow(s->rest_volume[t]);
   }
   s->force.assign(3 * mesh.node_count(), 0.0);
   s->intact.assign(8 * ((tets + 7) / 8), 0);
@@ -359,11 +331,8 @@ bool viscosity_from_gram() {
 }
 
 void compute_solid_substep_forces(tofu_world& w, bool first) {
-  // The later substeps run the law in float (docs/material.md, "Cost"): the
-  // first, mended from the closing pass, and the closing pass stay in double.
-  const bool from_gram = !first && viscosity_from_gram();
-  accumulate(w, w.positions.data(), w.velocities.data(), true, false, w.solid->force.data(), true, true, from_gram,
-             !first && (from_gram || !(w.solid->law.eta > 0)));
+  accumulate(w, w.positions.data(), w.velocities.data(), true, false, w.solid->force.data(), true, true,
+             !first && viscosity_from_gram());
 }
 
 void integrate_solid(tofu_world& w) {

@@ -75,19 +75,14 @@ struct SolidPass {
   Viscous viscous;
   // SolidState::gram: read (the last pass's) with kFromGram, and written with
   // kFromGram or when not null: null for a pass at other positions (the stable step's).
-  float* gram = nullptr;
+  double* gram = nullptr;
   double eta_over_h = 0;        // with kFromGram
   double energy = 0;            // elastic, of the intact tets, summed in tet order (with energy_wanted)
-  // The law in float (a tick's later substeps: kFromGram or kOff, elastic,
-  // no energy), from SolidState::rest_single.
-  bool single = false;
-  const float* rest_single = nullptr;
 };
 // The vector loops over whole packs of four (eight) tets from `first` (a
 // multiple of 4 (8)); each returns where the next narrower loop takes over.
 size_t solid_pass_avx2(SolidPass& p, size_t first, size_t last);    // solid_avx2.cpp
 size_t solid_pass_avx512(SolidPass& p, size_t first, size_t last);  // solid_avx512.cpp
-// (With p.single, whole packs of eight (AVX2) or sixteen (AVX-512) tets.)
 // Whether the AVX-512 pass loads its corners by gathers: where the CPU's
 // gathers run at full speed, not slowed several times by the microcode's fix
 // for Gather Data Sampling (CVE-2022-40982), as Linux reports in sysfs (and,
@@ -130,15 +125,11 @@ struct SolidState {
   // eight (or four) tets with one load. Zero past the last tet.
   std::vector<double> rest_shape;
   std::vector<double> rest_volume;   // per tet, m^3
-  // The same entries and then the rest volume rounded to float
-  // (kSingleEntries, blocks of eight), for the later substeps' law in float
-  // (SolidPass::single): half the bytes, twice the lanes.
-  std::vector<float> rest_single;
   // Per tet, its edges' Gram matrix at the last pass at the world's
-  // positions, in float (kGramEntries, blocks of eight as rest_shape): the
-  // substeps after a tick's first take their strain rate from its change.
-  // Derived: every tick's first substep remakes it from the velocities' pass.
-  mutable std::vector<float> gram;
+  // positions (kGramEntries, blocks of eight as rest_shape): the substeps
+  // after a tick's first take their strain rate from its change. Derived:
+  // every tick's first substep remakes it from the velocities' pass.
+  mutable std::vector<double> gram;
   // Per tet, its four nodes as where their coordinates start (3 x node), so
   // a pass addresses a corner's x, v and force without a multiply (3 x
   // node fits: meshes stay far below 2^32 / 3 nodes, kMaxLatticeNodes).

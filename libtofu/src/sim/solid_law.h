@@ -31,8 +31,6 @@ struct TetLaw {
 // node 0): M = B B^T with B = D_m^-1 (symmetric: M00 M01 M02 M11 M12 M22),
 // then det B = 1 / det D_m.
 constexpr int kRestEntries = 7;
-// Those and then the rest volume, in float (SolidState::rest_single).
-constexpr int kSingleEntries = kRestEntries + 1;
 
 // The forces f[c][i] of one tet (or pack) on its nodes c = 0..3 from their
 // positions x[c][i] and velocities v[c][i] (read with kFromVelocities), its
@@ -53,15 +51,13 @@ constexpr int kSingleEntries = kRestEntries + 1;
 // numbers a tet to load.)
 // Always inlined: the pass and the patch's list (sim/solid_pass_wide.h) both
 // call it, and a call out of the pass's loop costs it its registers.
-// The same from the tet's edges d[k][i] (edge k = node k+1 - node 0,
-// component i: column k of D_s): the float instances (Wide16f, Wide8f,
-// float) take them formed in double from the double positions and rounded
-// once, so where the object lies costs the law no precision.
 template <class T>
-[[gnu::always_inline]] inline T tet_law_of_edges(const T d[3][3], const T v[4][3], const T R[kRestEntries], T V,
-                                                 const TetLaw<T>& law, bool elastic, bool energy_wanted,
-                                                 Viscous viscous, bool gram_wanted, T gram[kGramEntries], T f[4][3]) {
+[[gnu::always_inline]] inline T tet_law(const T x[4][3], const T v[4][3], const T R[kRestEntries], T V, const TetLaw<T>& law, bool elastic,
+          bool energy_wanted, Viscous viscous, bool gram_wanted, T gram[kGramEntries], T f[4][3]) {
   const T zero = T(0.0), one = T(1.0), half = T(0.5), three = T(3.0), sixth = T(1.0 / 6.0);
+  T d[3][3];  // d[k][i]: edge k (node k+1 - node 0), component i: column k of D_s
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 3; ++i) d[k][i] = x[k + 1][i] - x[0][i];
   // M in full, from its six entries.
   const T M[3][3] = {{R[0], R[1], R[2]}, {R[1], R[3], R[4]}, {R[2], R[4], R[5]}};
   T K[3][3];  // mu M + eta M G M (symmetric)
@@ -135,15 +131,6 @@ template <class T>
     f[0][i] = zero - ((f[1][i] + f[2][i]) + f[3][i]);
   }
   return energy;
-}
-
-template <class T>
-[[gnu::always_inline]] inline T tet_law(const T x[4][3], const T v[4][3], const T R[kRestEntries], T V, const TetLaw<T>& law, bool elastic,
-          bool energy_wanted, Viscous viscous, bool gram_wanted, T gram[kGramEntries], T f[4][3]) {
-  T d[3][3];
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 3; ++i) d[k][i] = x[k + 1][i] - x[0][i];
-  return tet_law_of_edges(d, v, R, V, law, elastic, energy_wanted, viscous, gram_wanted, gram, f);
 }
 
 // The signed volume of a tet (or pack) from its corners x[c][i], which the

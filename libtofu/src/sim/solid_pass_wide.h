@@ -28,9 +28,7 @@ inline void load_corner(const double* base, const uint32_t* n, int c, W out[3]) 
 }
 
 // The loop of one viscosity and Gram matrix choice (kViscous, kGramKept:
-// p.viscous and p.gram != nullptr), each its own straight code. (The law in
-// double: the viscosity from the velocities or none; the Gram matrices kept
-// rounded to float for the later substeps' loop below.)
+// p.viscous and p.gram != nullptr), each its own straight code.
 template <class W, bool kGathers, Viscous kViscous, bool kGramKept>
 size_t solid_pass_wide_as(SolidPass& p, size_t first, size_t last) {
   constexpr int L = W::kLanes;
@@ -54,9 +52,11 @@ size_t solid_pass_wide_as(SolidPass& p, size_t first, size_t last) {
     }
     for (int k = 0; k < kRestEntries; ++k) R[k] = W::load(p.rest_shape + rest_index(t, k, kRestEntries));
     W gram[kGramEntries];
+    if (kViscous == Viscous::kFromGram)
+      for (int k = 0; k < kGramEntries; ++k) gram[k] = W::load(p.gram + rest_index(t, k, kGramEntries));
     const W energy = tet_law(x, v, R, W::load(p.rest_volume + t), law, p.elastic, p.energy_wanted, kViscous, gram_kept, gram, f);
     if (gram_kept)
-      for (int k = 0; k < kGramEntries; ++k) store_narrowed(gram[k], p.gram + rest_index(t, k, kGramEntries));
+      for (int k = 0; k < kGramEntries; ++k) gram[k].store(p.gram + rest_index(t, k, kGramEntries));
     // Each corner's x and y forces stored as (x, y) pairs, lane by lane
     // (pair_slot), so a node's sum takes its pair with one plain load.
     alignas(64) double e[L], fxy[4][2 * L], fz[4][L];
@@ -79,102 +79,18 @@ size_t solid_pass_wide_as(SolidPass& p, size_t first, size_t last) {
   return t;
 }
 
-// The float pack of twice the lanes of a double pack W, and a table entry
-// (blocks of eight tets, rest_index) of its lanes' tets from t (a multiple
-// of its lanes) loaded or stored.
-template <class W>
-struct SinglePack;
-template <>
-struct SinglePack<Wide4> {
-  using type = Wide8f;
-};
-inline Wide8f load_entry(const float* table, size_t t, int k, int entries, Wide8f) {
-  return Wide8f::load(table + rest_index(t, k, entries));
-}
-inline void store_entry(Wide8f x, float* table, size_t t, int k, int entries) {
-  x.store(table + rest_index(t, k, entries));
-}
-#if defined(__AVX512F__)
-template <>
-struct SinglePack<Wide8> {
-  using type = Wide16f;
-};
-inline Wide16f load_entry(const float* table, size_t t, int k, int entries, Wide16f) {
-  return Wide16f::load_halves(table + rest_index(t, k, entries), table + rest_index(t + 8, k, entries));
-}
-inline void store_entry(Wide16f x, float* table, size_t t, int k, int entries) {
-  x.store_halves(table + rest_index(t, k, entries), table + rest_index(t + 8, k, entries));
-}
-#endif
-
-// The later substeps' loop (p.single): the law in float over twice W's
-// lanes, from the edges formed in double and rounded, its rest entries
-// and Gram matrices in float (SolidState::rest_single, gram), the viscosity
-// from the Gram matrices' change or none; each corner's force widened back
-// to double and summed as the double loop sums it (solid.cpp's scalar
-// loop, solid_pass_single_scalar, gives the same bits).
-template <class W, bool kGathers, Viscous kViscous>
-size_t solid_pass_single_as(SolidPass& p, size_t first, size_t last) {
-  using F = typename SinglePack<W>::type;
-  constexpr int H = W::kLanes, L = F::kLanes;
-  constexpr bool gram_kept = kViscous == Viscous::kFromGram;
-  const TetLaw<F> law{F(p.mu), F(p.lambda), F(p.eta), F(p.eta_over_h)};
-  size_t t = first;
-  for (; t + L <= last; t += L) {
-    const uint8_t* intact = p.intact + t;
-    bool any = false;
-    for (int j = 0; j < L; ++j) any |= intact[j] != 0;
-    if (!any) continue;
-    const uint32_t* n = p.corners + 4 * t;  // n[4 j + c]: corner c of tet t + j
-    F d[3][3], v[4][3], R[kRestEntries], f[4][3];
-    {
-      W x[2][4][3];  // the two halves' corners, in double
-      for (int half = 0; half < 2; ++half)
-        for (int c = 0; c < 4; ++c) load_corner<kGathers>(p.x, n + 4 * H * half, c, x[half][c]);
-      for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 3; ++i) d[k][i] = narrow(x[0][k + 1][i] - x[0][0][i], x[1][k + 1][i] - x[1][0][i]);
-    }
-    for (int c = 0; c < 4; ++c) v[c][0] = v[c][1] = v[c][2] = F(0.0);
-    for (int k = 0; k < kRestEntries; ++k) R[k] = load_entry(p.rest_single, t, k, kSingleEntries, F());
-    const F V = load_entry(p.rest_single, t, kRestEntries, kSingleEntries, F());
-    F gram[kGramEntries];
-    if (gram_kept)
-      for (int k = 0; k < kGramEntries; ++k) gram[k] = load_entry(p.gram, t, k, kGramEntries, F());
-    tet_law_of_edges(d, v, R, V, law, true, false, kViscous, gram_kept, gram, f);
-    if (gram_kept)
-      for (int k = 0; k < kGramEntries; ++k) store_entry(gram[k], p.gram, t, k, kGramEntries);
-    for (int half = 0; half < 2; ++half) {
-      alignas(64) double fxy[4][2 * H], fz[4][H];
-      for (int c = 0; c < 4; ++c) {
-        const W fx = half ? widen_high(f[c][0]) : widen_low(f[c][0]);
-        const W fy = half ? widen_high(f[c][1]) : widen_low(f[c][1]);
-        const W fzw = half ? widen_high(f[c][2]) : widen_low(f[c][2]);
-        interleave_low(fx, fy).store(fxy[c]);
-        interleave_high(fx, fy).store(fxy[c] + H);
-        fzw.store(fz[c]);
-      }
-      for (int j = 0; j < H; ++j) {
-        if (!intact[H * half + j]) continue;
-        for (int c = 0; c < 4; ++c) {
-          double* o = p.out + n[4 * (H * half + j) + c];
-          const double* xy = fxy[c] + pair_slot(j, H);
-          o[0] += xy[0], o[1] += xy[1], o[2] += fz[c][j];
-        }
-      }
-    }
-  }
-  return t;
-}
-
 template <class W, bool kGathers = false>
 size_t solid_pass_wide(SolidPass& p, size_t first, size_t last) {
-  if (p.single)
-    return p.viscous == Viscous::kFromGram ? solid_pass_single_as<W, kGathers, Viscous::kFromGram>(p, first, last)
-                                           : solid_pass_single_as<W, kGathers, Viscous::kOff>(p, first, last);
   const bool kept = p.gram != nullptr;
-  if (p.viscous == Viscous::kFromVelocities)
-    return kept ? solid_pass_wide_as<W, kGathers, Viscous::kFromVelocities, true>(p, first, last)
-                : solid_pass_wide_as<W, kGathers, Viscous::kFromVelocities, false>(p, first, last);
+  switch (p.viscous) {
+    case Viscous::kFromGram:
+      return solid_pass_wide_as<W, kGathers, Viscous::kFromGram, true>(p, first, last);
+    case Viscous::kFromVelocities:
+      return kept ? solid_pass_wide_as<W, kGathers, Viscous::kFromVelocities, true>(p, first, last)
+                  : solid_pass_wide_as<W, kGathers, Viscous::kFromVelocities, false>(p, first, last);
+    case Viscous::kOff:
+      break;
+  }
   return kept ? solid_pass_wide_as<W, kGathers, Viscous::kOff, true>(p, first, last)
               : solid_pass_wide_as<W, kGathers, Viscous::kOff, false>(p, first, last);
 }
@@ -234,7 +150,7 @@ size_t solid_tets_wide(const SolidPass& p, const uint32_t* list, size_t count, d
     if (p.gram)
       for (int e = 0; e < kGramEntries; ++e) {
         gram[e].store(entry);
-        for (int j = 0; j < L; ++j) p.gram[rest_index(list[k + j], e, kGramEntries)] = narrow(entry[j]);
+        for (int j = 0; j < L; ++j) p.gram[rest_index(list[k + j], e, kGramEntries)] = entry[j];
       }
     for (int j = 0; j < L; ++j)
       for (int c = 0; c < 4; ++c)

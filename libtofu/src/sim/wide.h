@@ -42,14 +42,6 @@ inline double max_of(double x, double floor) { return x > floor ? x : floor; }
 // a b + c and c - a b, each rounded once.
 inline double mul_add(double a, double b, double c) { return std::fma(a, b, c); }
 inline double neg_mul_add(double a, double b, double c) { return std::fma(-a, b, c); }
-// The same in float (std::fma's float overload, fmaf: correctly rounded), for
-// the laws written over the float packs below (Wide8f, Wide16f).
-inline float mul_add(float a, float b, float c) { return std::fma(a, b, c); }
-inline float neg_mul_add(float a, float b, float c) { return std::fma(-a, b, c); }
-// A double rounded to float (to nearest, as the vector conversions do), and back.
-inline float narrow(double x) { return float(x); }
-inline double widen(float x) { return double(x); }
-inline void store_narrowed(double x, float* p) { *p = float(x); }
 
 template <class T>
 struct Pack;
@@ -97,34 +89,6 @@ inline Wide4 max_of(Wide4 x, Wide4 floor) { return _mm256_max_pd(x.v, floor.v); 
 inline Wide4 mul_add(Wide4 a, Wide4 b, Wide4 c) { return _mm256_fmadd_pd(a.v, b.v, c.v); }
 inline Wide4 neg_mul_add(Wide4 a, Wide4 b, Wide4 c) { return _mm256_fnmadd_pd(a.v, b.v, c.v); }
 #endif
-
-// Eight floats in an AVX2 register: the solid law in single precision
-// (sim/solid_pass_wide.h), twice the lanes of Wide4.
-struct Wide8f {
-  static constexpr int kLanes = 8;
-  __m256 v;
-  Wide8f() = default;
-  explicit Wide8f(double s) : v(_mm256_set1_ps(float(s))) {}
-  Wide8f(__m256 x) : v(x) {}  // NOLINT: a register is a pack
-  static Wide8f load(const float* p) { return _mm256_loadu_ps(p); }
-  void store(float* p) const { _mm256_storeu_ps(p, v); }
-};
-inline Wide8f operator+(Wide8f a, Wide8f b) { return _mm256_add_ps(a.v, b.v); }
-inline Wide8f operator-(Wide8f a, Wide8f b) { return _mm256_sub_ps(a.v, b.v); }
-inline Wide8f operator*(Wide8f a, Wide8f b) { return _mm256_mul_ps(a.v, b.v); }
-#if defined(__FMA__)
-inline Wide8f mul_add(Wide8f a, Wide8f b, Wide8f c) { return _mm256_fmadd_ps(a.v, b.v, c.v); }
-inline Wide8f neg_mul_add(Wide8f a, Wide8f b, Wide8f c) { return _mm256_fnmadd_ps(a.v, b.v, c.v); }
-#endif
-// Two packs of four doubles rounded to one of eight floats (lanes 0-3, 4-7),
-// and the halves of one widened back.
-inline Wide8f narrow(Wide4 low, Wide4 high) {
-  return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm256_cvtpd_ps(low.v)), _mm256_cvtpd_ps(high.v), 1);
-}
-inline Wide4 widen_low(Wide8f x) { return _mm256_cvtps_pd(_mm256_castps256_ps128(x.v)); }
-inline Wide4 widen_high(Wide8f x) { return _mm256_cvtps_pd(_mm256_extractf128_ps(x.v, 1)); }
-// Four doubles rounded to float, stored as four floats.
-inline void store_narrowed(Wide4 x, float* p) { _mm_storeu_ps(p, _mm256_cvtpd_ps(x.v)); }
 
 template <>
 struct Pack<Wide4> {
@@ -228,40 +192,6 @@ inline Wide8 interleave_low(Wide8 a, Wide8 b) { return _mm512_unpacklo_pd(a.v, b
 inline Wide8 interleave_high(Wide8 a, Wide8 b) { return _mm512_unpackhi_pd(a.v, b.v); }
 
 inline Wide8 join(Wide4 low, Wide4 high) { return _mm512_insertf64x4(_mm512_zextpd256_pd512(low.v), high.v, 1); }
-
-// Sixteen floats in an AVX-512 register: the solid law in single precision,
-// twice the lanes of Wide8.
-struct Wide16f {
-  static constexpr int kLanes = 16;
-  __m512 v;
-  Wide16f() = default;
-  explicit Wide16f(double s) : v(_mm512_set1_ps(float(s))) {}
-  Wide16f(__m512 x) : v(x) {}  // NOLINT: a register is a pack
-  static Wide16f load(const float* p) { return _mm512_loadu_ps(p); }
-  // Lanes 0-7 from low, 8-15 from high.
-  static Wide16f load_halves(const float* low, const float* high) {
-    return _mm512_castpd_ps(_mm512_insertf64x4(_mm512_castps_pd(_mm512_castps256_ps512(_mm256_loadu_ps(low))),
-                                               _mm256_castps_pd(_mm256_loadu_ps(high)), 1));
-  }
-  void store_halves(float* low, float* high) const {
-    _mm256_storeu_ps(low, _mm512_castps512_ps256(v));
-    _mm256_storeu_ps(high, _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1)));
-  }
-};
-inline Wide16f operator+(Wide16f a, Wide16f b) { return _mm512_add_ps(a.v, b.v); }
-inline Wide16f operator-(Wide16f a, Wide16f b) { return _mm512_sub_ps(a.v, b.v); }
-inline Wide16f operator*(Wide16f a, Wide16f b) { return _mm512_mul_ps(a.v, b.v); }
-inline Wide16f mul_add(Wide16f a, Wide16f b, Wide16f c) { return _mm512_fmadd_ps(a.v, b.v, c.v); }
-inline Wide16f neg_mul_add(Wide16f a, Wide16f b, Wide16f c) { return _mm512_fnmadd_ps(a.v, b.v, c.v); }
-inline Wide16f narrow(Wide8 low, Wide8 high) {
-  return _mm512_castpd_ps(_mm512_insertf64x4(_mm512_castps_pd(_mm512_castps256_ps512(_mm512_cvtpd_ps(low.v))),
-                                             _mm256_castps_pd(_mm512_cvtpd_ps(high.v)), 1));
-}
-inline Wide8 widen_low(Wide16f x) { return _mm512_cvtps_pd(_mm512_castps512_ps256(x.v)); }
-inline Wide8 widen_high(Wide16f x) {
-  return _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(x.v), 1)));
-}
-inline void store_narrowed(Wide8 x, float* p) { _mm256_storeu_ps(p, _mm512_cvtpd_ps(x.v)); }
 
 // Eight points as two transposes of four.
 inline void load_points(const double* const at[8], Wide8 out[3]) {

@@ -95,7 +95,6 @@
   X(volume)
 #define TOFU_SOLID_CONSTANT(X) \
   X(rest_shape)                \
-  X(rest_single)               \
   X(rest_volume)               \
   X(spring_tet_offset)         \
   X(spring_tets)               \
