@@ -219,15 +219,13 @@ void servo_counters(benchmark::State& state, const std::vector<double>& ticks_us
   state.counters["p99 x hot"] = p99 / hot;
 }
 
-// A plain servo loop on the cube press: this thread sleeps to each 1 ms
-// deadline, then sets the stick's pose and steps one tick (the paper's
-// model, the stick going 3 to 5 mm deep at 1 mm/s); each tick's work is
-// timed. With prefetch it wakes 100 us early for tofu_world_prefetch.
-// SCHED_FIFO where permitted, as the runner (the counter `realtime`).
-void BM_ServoCubePress(benchmark::State& state) {
-  const int ms = static_cast<int>(state.range(0));
-  const bool prefetch = state.range(1) != 0;
-  const auto lead = std::chrono::microseconds(100);
+// The servo benchmarks' frame: each iteration makes the paper's cube press
+// anew (the stick going 3 to 5 mm deep at 1 mm/s) and hands it to
+// run(press, ticks_us), which appends each tick's time and returns the hot
+// tick's mean to compare them with. SCHED_FIFO where permitted, as the
+// runner (the counter `realtime`).
+template <class Run>
+void servo_benchmark(benchmark::State& state, Run run) {
   const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
   if (!mesh) return state.SkipWithError("mesh build failed");
   std::vector<double> ticks_us;
@@ -239,25 +237,49 @@ void BM_ServoCubePress(benchmark::State& state) {
       state.SkipWithError("setup failed");
       break;
     }
-    const auto period = std::chrono::milliseconds(1);
-    auto deadline = Clock::now() + period;
-    for (int i = 0; i < ms; ++i, deadline += period) {
-      if (prefetch) {
-        std::this_thread::sleep_until(deadline - lead);
-        const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
-        if (left > 0) tofu_world_prefetch(p.world.get(), left);
-      }
-      std::this_thread::sleep_until(deadline);
-      const auto t0 = Clock::now();
-      p.tick();
-      ticks_us.push_back(us_between(t0, Clock::now()));
-    }
-    hot += hot_tick_mean_us(p.world.get());
+    hot += run(p, ticks_us);
   }
   const double iterations = static_cast<double>(state.iterations());
   if (iterations == 0 || ticks_us.empty()) return;
   servo_counters(state, ticks_us, hot / iterations);
   state.counters["realtime"] = realtime.granted();
+}
+
+// `periods` deadlines 1 ms apart on this thread: before(deadline) first
+// (it may use the time up to the deadline), then a sleep to the deadline,
+// then tick(), timed into ticks_us.
+template <class Before, class Tick>
+void run_periods(int periods, Before before, Tick tick, std::vector<double>& ticks_us) {
+  const auto period = std::chrono::milliseconds(1);
+  auto deadline = Clock::now() + period;
+  for (int i = 0; i < periods; ++i, deadline += period) {
+    before(deadline);
+    std::this_thread::sleep_until(deadline);
+    const auto t0 = Clock::now();
+    tick();
+    ticks_us.push_back(us_between(t0, Clock::now()));
+  }
+}
+
+// A plain servo loop on the cube press: this thread sleeps to each 1 ms
+// deadline, then sets the stick's pose and steps one tick; each tick's work
+// is timed. With prefetch it wakes 100 us early for tofu_world_prefetch.
+void BM_ServoCubePress(benchmark::State& state) {
+  const int ms = static_cast<int>(state.range(0));
+  const bool prefetch = state.range(1) != 0;
+  const auto lead = std::chrono::microseconds(100);
+  servo_benchmark(state, [&](tofu_bench::Press& p, std::vector<double>& ticks_us) {
+    run_periods(
+        ms,
+        [&](Clock::time_point deadline) {
+          if (!prefetch) return;
+          std::this_thread::sleep_until(deadline - lead);
+          const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+          if (left > 0) tofu_world_prefetch(p.world.get(), left);
+        },
+        [&] { p.tick(); }, ticks_us);
+    return hot_tick_mean_us(p.world.get());
+  });
 }
 BENCHMARK(BM_ServoCubePress)
     ->Name("servo/cube_press")
@@ -273,36 +295,21 @@ BENCHMARK(BM_ServoCubePress)
 // p99 x hot is what the host's scheduling and wake-ups alone make.
 void BM_ServoBusyLoop(benchmark::State& state) {
   const int ms = static_cast<int>(state.range(0));
-  const tofu::Mesh mesh = tofu_bench::build_box(tofu_bench::kEdgeCube);
-  if (!mesh) return state.SkipWithError("mesh build failed");
-  std::vector<double> ticks_us;
-  double hot = 0;
-  const RealtimeScope realtime;
-  for (auto _ : state) {
-    tofu_bench::Press p;
-    if (!tofu_bench::make_press(mesh, tofu_world_def_paper(), 0.003, 0, 20, &p)) {
-      state.SkipWithError("setup failed");
-      break;
-    }
+  servo_benchmark(state, [&](tofu_bench::Press& p, std::vector<double>& ticks_us) {
     const double length_us = hot_tick_mean_us(p.world.get());
-    hot += length_us;
-    const auto period = std::chrono::milliseconds(1);
-    auto deadline = Clock::now() + period;
     volatile double sink = 1.0;
-    for (int i = 0; i < ms; ++i, deadline += period) {
-      std::this_thread::sleep_until(deadline);
-      const auto t0 = Clock::now();
-      double x = sink;
-      while (us_between(t0, Clock::now()) < length_us)
-        for (int k = 0; k < 64; ++k) x = x * 1.0000001 + 1e-9;
-      sink = x;
-      ticks_us.push_back(us_between(t0, Clock::now()));
-    }
-  }
-  const double iterations = static_cast<double>(state.iterations());
-  if (iterations == 0 || ticks_us.empty()) return;
-  servo_counters(state, ticks_us, hot / iterations);
-  state.counters["realtime"] = realtime.granted();
+    run_periods(
+        ms, [](Clock::time_point) {},
+        [&] {
+          const auto t0 = Clock::now();
+          double x = sink;
+          while (us_between(t0, Clock::now()) < length_us)
+            for (int k = 0; k < 64; ++k) x = x * 1.0000001 + 1e-9;
+          sink = x;
+        },
+        ticks_us);
+    return length_us;
+  });
 }
 BENCHMARK(BM_ServoBusyLoop)
     ->Name("servo/busy_loop")
